@@ -1,0 +1,216 @@
+//! Body-frame facet data, precomputed once per mesh in a structure-of-arrays
+//! layout that the wrench kernel streams through.
+
+use nalgebra::{Point3, Vector3};
+
+use crate::mesh::{MeshError, MeshReport, TriMesh};
+
+/// A closed, outward-wound triangle mesh in its body frame, with everything the
+/// granular kernel needs precomputed per facet.
+///
+/// Build it from a [`TriMesh`] with [`FacetMesh::new`], which runs
+/// [`TriMesh::prepare`] (drops degenerate facets, repairs inconsistent winding,
+/// rejects open or inward-wound meshes).
+///
+/// ```
+/// use sandsim_law::{FacetMesh, TriMesh};
+/// let facets = FacetMesh::new(TriMesh::sphere(0.02, 0.004).unwrap()).unwrap();
+/// assert!(facets.len() > 100);
+/// // volume of the inscribed polyhedron, a little below 4/3 pi r^3
+/// assert!((facets.volume() / (4.0 / 3.0 * std::f64::consts::PI * 0.02f64.powi(3)) - 1.0).abs() < 0.02);
+/// ```
+#[derive(Clone, Debug)]
+pub struct FacetMesh {
+    pub(crate) hot: Hot,
+    /// Vertices of each facet (body frame, m), for clipping at the surface.
+    pub(crate) corners: Vec<[Point3<f64>; 3]>,
+    aabb_min: Point3<f64>,
+    aabb_max: Point3<f64>,
+    vertices: Vec<Point3<f64>>,
+    volume: f64,
+    area: f64,
+    reach: f64,
+    report: MeshReport,
+}
+
+/// Per-facet arrays read on every evaluation (body frame, SI units).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Hot {
+    /// Centroid, m.
+    pub cx: Vec<f64>,
+    pub cy: Vec<f64>,
+    pub cz: Vec<f64>,
+    /// Outward unit normal.
+    pub nx: Vec<f64>,
+    pub ny: Vec<f64>,
+    pub nz: Vec<f64>,
+    /// Area, m^2.
+    pub area: Vec<f64>,
+    /// Largest distance from the centroid to a vertex, m.
+    pub radius: Vec<f64>,
+    /// Centroidal second moment of area J = integral (r - c)(r - c)^T dA, m^4
+    /// (symmetric: xx, yy, zz, xy, xz, yz).
+    pub jxx: Vec<f64>,
+    pub jyy: Vec<f64>,
+    pub jzz: Vec<f64>,
+    pub jxy: Vec<f64>,
+    pub jxz: Vec<f64>,
+    pub jyz: Vec<f64>,
+}
+
+impl FacetMesh {
+    /// Prepares `mesh` (see [`TriMesh::prepare`]) and precomputes the facet data.
+    pub fn new(mesh: TriMesh) -> Result<FacetMesh, MeshError> {
+        let (mesh, report) = mesh.prepare()?;
+        Ok(Self::from_prepared(&mesh, report))
+    }
+
+    fn from_prepared(mesh: &TriMesh, report: MeshReport) -> FacetMesh {
+        let n = mesh.triangles.len();
+        let mut hot = Hot::default();
+        for v in [
+            &mut hot.cx,
+            &mut hot.cy,
+            &mut hot.cz,
+            &mut hot.nx,
+            &mut hot.ny,
+            &mut hot.nz,
+            &mut hot.area,
+            &mut hot.radius,
+            &mut hot.jxx,
+            &mut hot.jyy,
+            &mut hot.jzz,
+            &mut hot.jxy,
+            &mut hot.jxz,
+            &mut hot.jyz,
+        ] {
+            v.reserve_exact(n);
+        }
+        let mut corners = Vec::with_capacity(n);
+        let mut volume = 0.0;
+        let mut total_area = 0.0;
+        for tri in &mesh.triangles {
+            let p = [
+                mesh.vertices[tri[0] as usize],
+                mesh.vertices[tri[1] as usize],
+                mesh.vertices[tri[2] as usize],
+            ];
+            let cross = (p[1] - p[0]).cross(&(p[2] - p[0]));
+            let double_area = cross.norm();
+            let area = 0.5 * double_area;
+            // prepare() dropped degenerate facets, so double_area > 0 here.
+            let normal = cross / double_area;
+            let c = Point3::from((p[0].coords + p[1].coords + p[2].coords) / 3.0);
+            let d = [p[0] - c, p[1] - c, p[2] - c];
+            let radius = d.iter().map(|v| v.norm()).fold(0.0, f64::max);
+            // integral of (r-c)(r-c)^T over the triangle = A/12 * sum d_i d_i^T (sum d_i = 0).
+            let s = area / 12.0;
+            let j = |a: usize, b: usize| {
+                s * (d[0][a] * d[0][b] + d[1][a] * d[1][b] + d[2][a] * d[2][b])
+            };
+            hot.cx.push(c.x);
+            hot.cy.push(c.y);
+            hot.cz.push(c.z);
+            hot.nx.push(normal.x);
+            hot.ny.push(normal.y);
+            hot.nz.push(normal.z);
+            hot.area.push(area);
+            hot.radius.push(radius);
+            hot.jxx.push(j(0, 0));
+            hot.jyy.push(j(1, 1));
+            hot.jzz.push(j(2, 2));
+            hot.jxy.push(j(0, 1));
+            hot.jxz.push(j(0, 2));
+            hot.jyz.push(j(1, 2));
+            corners.push(p);
+            volume += p[0].coords.dot(&p[1].coords.cross(&p[2].coords)) / 6.0;
+            total_area += area;
+        }
+        let mut aabb_min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let mut aabb_max = -aabb_min;
+        for p in &mesh.vertices {
+            aabb_min = aabb_min.inf(p);
+            aabb_max = aabb_max.sup(p);
+        }
+        FacetMesh {
+            hot,
+            corners,
+            aabb_min,
+            aabb_max,
+            vertices: mesh.vertices.clone(),
+            volume,
+            area: total_area,
+            reach: mesh
+                .vertices
+                .iter()
+                .map(|p| p.coords.norm())
+                .fold(0.0, f64::max),
+            report,
+        }
+    }
+
+    /// Number of facets.
+    pub fn len(&self) -> usize {
+        self.hot.area.len()
+    }
+
+    /// Whether there are no facets (never true for a mesh built by [`FacetMesh::new`]).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Enclosed volume, m^3.
+    pub fn volume(&self) -> f64 {
+        self.volume
+    }
+
+    /// Total surface area, m^2.
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// Largest distance of a vertex from the body origin, m.
+    pub fn reach(&self) -> f64 {
+        self.reach
+    }
+
+    /// What [`TriMesh::prepare`] did to the input mesh.
+    pub fn report(&self) -> &MeshReport {
+        &self.report
+    }
+
+    /// The mesh vertices in the body frame, m.
+    pub fn vertices(&self) -> &[Point3<f64>] {
+        &self.vertices
+    }
+
+    /// The corners of facet `i` in the body frame, m.
+    pub fn facet(&self, i: usize) -> [Point3<f64>; 3] {
+        self.corners[i]
+    }
+
+    /// The outward unit normal of facet `i` in the body frame.
+    pub fn normal(&self, i: usize) -> Vector3<f64> {
+        Vector3::new(self.hot.nx[i], self.hot.ny[i], self.hot.nz[i])
+    }
+
+    /// Axis-aligned bounding box in the body frame, m: (min, max).
+    pub fn aabb(&self) -> (Point3<f64>, Point3<f64>) {
+        (self.aabb_min, self.aabb_max)
+    }
+
+    /// Largest of `dir . p` over the bounding box, for a direction `dir` in the body frame.
+    pub(crate) fn aabb_support(&self, dir: &Vector3<f64>) -> f64 {
+        let c = (self.aabb_min.coords + self.aabb_max.coords) * 0.5;
+        let h = (self.aabb_max.coords - self.aabb_min.coords) * 0.5;
+        dir.dot(&c) + dir.x.abs() * h.x + dir.y.abs() * h.y + dir.z.abs() * h.z
+    }
+
+    /// Largest of `dir . p` over the vertices (exact support), for a body-frame direction.
+    pub fn support(&self, dir: &Vector3<f64>) -> f64 {
+        self.vertices
+            .iter()
+            .map(|p| dir.dot(&p.coords))
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+}

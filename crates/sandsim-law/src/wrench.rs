@@ -1,0 +1,628 @@
+//! The granular wrench on a facet mesh for a pose and a twist.
+//!
+//! All work happens in the body frame: the free surface and the twist are
+//! transformed once, then the kernel streams through the facets. The depth
+//! below the surface is linear over a flat facet, so every integral is exact:
+//!
+//! * a facet wholly submerged and wholly leading contributes
+//!   `integral z dA = A z_c` and `integral z r dA = A z_c c - J u`
+//!   (`J` its centroidal second moment, `u` the up direction in the body frame);
+//! * a facet that straddles the free surface, or (for a rotating body) the line
+//!   where its normal velocity changes sign, is clipped at that plane or line and
+//!   the remaining convex polygon is integrated exactly, sub-triangle by
+//!   sub-triangle (`integral f g dA = A/12 (sum f_i g_i + 9 f_c g_c)` for linear
+//!   f, g). Clipping is continuous, so the force is continuous in pose.
+//!
+//! Inertial drag `C rho (n . v)^2` is quadratic (its moment cubic) in position;
+//! for a translating body `n . v` is constant per facet and the integral is
+//! exact with the centroid; for a rotating body a degree-3 rule (vertices,
+//! edge midpoints and centroid) integrates it exactly.
+//!
+//! The tangential law and tangential friction act along the unit tangential
+//! velocity of the element. For a translating body it is constant per facet
+//! (exact); for a rotating body it is taken at the centroid of the submerged,
+//! leading part of each facet (error O(h |omega|)).
+//!
+//! **Neutral elements.** An element is *leading* when its normal velocity
+//! `n . v` exceeds `NEUTRAL_TOLERANCE * v_ref`, where
+//! `v_ref = |v| + |omega| r_max` (`r_max`: the largest distance of a vertex from
+//! the body origin). Elements within the band are neutral: the normal law and
+//! the drag skip them (a plate's edge face moving sideways exerts no lift), the
+//! tangential law includes them (it acts on `n . v >= 0`). The band absorbs the
+//! rounding of rotation matrices (~1e-16) and nothing physical.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use crate::facets::FacetMesh;
+use crate::medium::{Effect, Law, Medium};
+
+/// Relative width of the band of normal velocities treated as neutral (see the module doc).
+pub const NEUTRAL_TOLERANCE: f64 = 1e-9;
+
+/// Pose and twist of a rigid body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState {
+    /// Pose of the body frame in the world (m).
+    pub world_from_body: Isometry3<f64>,
+    /// Velocity of the body origin in the world frame, m/s.
+    pub linear_velocity: Vector3<f64>,
+    /// Angular velocity in the world frame, rad/s.
+    pub angular_velocity: Vector3<f64>,
+}
+
+impl BodyState {
+    /// A body at `world_from_body` moving with `linear_velocity` (m/s, world frame) without rotating.
+    pub fn translating(world_from_body: Isometry3<f64>, linear_velocity: Vector3<f64>) -> Self {
+        BodyState {
+            world_from_body,
+            linear_velocity,
+            angular_velocity: Vector3::zeros(),
+        }
+    }
+}
+
+/// A force and a torque about a reference point, world frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wrench {
+    /// Force, N (world frame).
+    pub force: Vector3<f64>,
+    /// Torque about `point`, N m (world frame).
+    pub torque: Vector3<f64>,
+    /// The point the torque is taken about (world frame, m); the body origin for [`evaluate`].
+    pub point: Point3<f64>,
+}
+
+impl Wrench {
+    /// The zero wrench about `point`.
+    pub fn zero(point: Point3<f64>) -> Self {
+        Wrench {
+            force: Vector3::zeros(),
+            torque: Vector3::zeros(),
+            point,
+        }
+    }
+
+    /// The torque of this wrench about another world point `p` (N m).
+    pub fn torque_about(&self, p: &Point3<f64>) -> Vector3<f64> {
+        self.torque + (self.point - p).cross(&self.force)
+    }
+
+    /// The same wrench with its torque taken about `p`.
+    pub fn about(&self, p: Point3<f64>) -> Wrench {
+        Wrench {
+            force: self.force,
+            torque: self.torque_about(&p),
+            point: p,
+        }
+    }
+
+    /// Whether every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.force
+            .iter()
+            .chain(self.torque.iter())
+            .all(|x| x.is_finite())
+    }
+}
+
+impl std::ops::Add for Wrench {
+    type Output = Wrench;
+    /// Sum of two wrenches, with the torque about the left operand's point.
+    fn add(self, rhs: Wrench) -> Wrench {
+        Wrench {
+            force: self.force + rhs.force,
+            torque: self.torque + rhs.torque_about(&self.point),
+            point: self.point,
+        }
+    }
+}
+
+/// Counters of one evaluation: what the kernel actually did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EvalStats {
+    /// Facets in the mesh.
+    pub facets: usize,
+    /// Facets with some part below the free surface (0 when the bounding box is above it).
+    pub submerged_facets: usize,
+    /// Facets that were clipped (at the surface or at the leading line) and integrated piecewise.
+    pub clipped_facets: usize,
+    /// Facets that contributed to the quasi-static term.
+    pub quasi_static_facets: usize,
+    /// Facets that contributed to the inertial drag (0 unless enabled).
+    pub drag_facets: usize,
+    /// Facets that contributed to a tangential term: the tangential law or
+    /// tangential friction (0 unless one is in use).
+    pub tangential_facets: usize,
+    /// Whether the whole body was culled by its bounding box (wholly above the surface).
+    pub culled: bool,
+}
+
+/// A wrench and the counters of the evaluation that produced it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation {
+    /// Granular wrench, torque about the body origin, world frame.
+    pub wrench: Wrench,
+    /// What the kernel did.
+    pub stats: EvalStats,
+}
+
+/// Surface and twist in the body frame.
+struct Frame {
+    /// Up direction (world +z) in the body frame.
+    u: Vector3<f64>,
+    /// Depth below the free surface of the body origin, m.
+    h0: f64,
+    /// Velocity of the body origin, body frame, m/s.
+    v: Vector3<f64>,
+    /// Angular velocity, body frame, rad/s.
+    w: Vector3<f64>,
+    /// |w|, rad/s.
+    w_norm: f64,
+    /// Width of the neutral band of normal velocities, m/s.
+    tol: f64,
+}
+
+impl Frame {
+    fn depth(&self, p: &Vector3<f64>) -> f64 {
+        self.h0 - self.u.dot(p)
+    }
+    fn velocity(&self, p: &Vector3<f64>) -> Vector3<f64> {
+        self.v + self.w.cross(p)
+    }
+}
+
+/// Granular wrench on `facets` in `medium` for the body state `state`.
+///
+/// The force is in N and the torque in N m about the body origin, both in the
+/// world frame. Effects the medium does not enable are not computed.
+///
+/// ```
+/// use nalgebra::{Isometry3, Vector3};
+/// use sandsim_law::{evaluate, BodyState, FacetMesh, Medium, TriMesh};
+/// // a 4 cm cube, its bottom face 1 cm deep, moving down at 1 cm/s
+/// let cube = FacetMesh::new(TriMesh::cuboid(Vector3::new(0.04, 0.04, 0.04), 0.04).unwrap()).unwrap();
+/// let medium = Medium::default();
+/// let state = BodyState::translating(Isometry3::translation(0.0, 0.0, 0.01), Vector3::new(0.0, 0.0, -0.01));
+/// let f = evaluate(&medium, &cube, &state).wrench.force;
+/// // K * A * z for the bottom face
+/// let expected = medium.pressure_gradient() * 0.04 * 0.04 * 0.01;
+/// assert!((f.z - expected).abs() < 1e-12 * expected);
+/// ```
+pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evaluation {
+    let iso = &state.world_from_body;
+    let origin = Point3::from(iso.translation.vector);
+    let mut stats = EvalStats {
+        facets: facets.len(),
+        ..EvalStats::default()
+    };
+    let rot_inv = iso.rotation.inverse();
+    let u = rot_inv * Vector3::z();
+    let h0 = medium.surface() - origin.z;
+    // Cull: deepest point of the bounding box is above the surface.
+    if h0 + facets.aabb_support(&-u) <= 0.0 {
+        stats.culled = true;
+        return Evaluation {
+            wrench: Wrench::zero(origin),
+            stats,
+        };
+    }
+    let v = rot_inv * state.linear_velocity;
+    let w = rot_inv * state.angular_velocity;
+    let w_norm = w.norm();
+    let r_max = facets.reach();
+    let frame = Frame {
+        u,
+        h0,
+        v,
+        w,
+        w_norm,
+        tol: NEUTRAL_TOLERANCE * (v.norm() + w_norm * r_max),
+    };
+    let mut force = Vector3::zeros();
+    let mut torque = Vector3::zeros();
+    stats.submerged_facets = count_submerged(facets, &frame);
+
+    let k = medium.pressure_gradient();
+    let friction = if medium.has(Effect::TangentialFriction) {
+        medium.params().wall_friction
+    } else {
+        0.0
+    };
+    if medium.has(Effect::QuasiStatic) {
+        match medium.law() {
+            Law::Normal => {
+                let mut acc = DepthAccumulator {
+                    k,
+                    tangential_weight: friction,
+                    frame: &frame,
+                    force: Vector3::zeros(),
+                    torque: Vector3::zeros(),
+                    normal: true,
+                    tangential_count: 0,
+                };
+                let (used, clipped) = integrate_region(facets, &frame, frame.tol, &mut acc);
+                stats.quasi_static_facets = used;
+                stats.clipped_facets += clipped;
+                stats.tangential_facets += acc.tangential_count;
+                force += acc.force;
+                torque += acc.torque;
+            }
+            Law::Tangential => {
+                let mut acc = DepthAccumulator {
+                    k,
+                    tangential_weight: 1.0,
+                    frame: &frame,
+                    force: Vector3::zeros(),
+                    torque: Vector3::zeros(),
+                    normal: false,
+                    tangential_count: 0,
+                };
+                let (used, clipped) = integrate_region(facets, &frame, -frame.tol, &mut acc);
+                stats.quasi_static_facets = used;
+                stats.clipped_facets += clipped;
+                stats.tangential_facets += acc.tangential_count;
+                force += acc.force;
+                torque += acc.torque;
+                if friction > 0.0 {
+                    let mut acc = DepthAccumulator {
+                        k,
+                        tangential_weight: friction,
+                        frame: &frame,
+                        force: Vector3::zeros(),
+                        torque: Vector3::zeros(),
+                        normal: false,
+                        tangential_count: 0,
+                    };
+                    let (_, clipped) = integrate_region(facets, &frame, frame.tol, &mut acc);
+                    stats.clipped_facets += clipped;
+                    stats.tangential_facets += acc.tangential_count;
+                    force += acc.force;
+                    torque += acc.torque;
+                }
+            }
+        }
+    }
+    if medium.has(Effect::InertialDrag) && medium.drag_density() > 0.0 {
+        let (f, t, used, clipped) = drag(facets, &frame, medium.drag_density());
+        force += f;
+        torque += t;
+        stats.drag_facets = used;
+        stats.clipped_facets += clipped;
+    }
+    Evaluation {
+        wrench: Wrench {
+            force: iso.rotation * force,
+            torque: iso.rotation * torque,
+            point: origin,
+        },
+        stats,
+    }
+}
+
+fn count_submerged(facets: &FacetMesh, frame: &Frame) -> usize {
+    let h = &facets.hot;
+    let mut count = 0;
+    for i in 0..h.area.len() {
+        let zc = frame.h0 - (frame.u.x * h.cx[i] + frame.u.y * h.cy[i] + frame.u.z * h.cz[i]);
+        let r = h.radius[i];
+        if zc - r > 0.0 {
+            count += 1;
+        } else if zc + r > 0.0 {
+            let p = &facets.corners[i];
+            if p.iter().any(|q| frame.depth(&q.coords) > 0.0) {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// Depth moments of a (part of a) facet: `integral z dA` (m^3) and
+/// `integral z r dA` (m^4, body frame), plus its area-weighted centroid.
+struct DepthMoments {
+    /// integral of the depth over the region, m^3
+    z: f64,
+    /// integral of depth times position, m^4
+    zr: Vector3<f64>,
+    /// area of the region, m^2
+    area: f64,
+    /// area times centroid of the region, m^3
+    ar: Vector3<f64>,
+}
+
+trait RegionSink {
+    /// Facet `i` (outward normal `n`) contributes the moments `m` over its submerged leading region.
+    fn add(&mut self, n: &Vector3<f64>, m: &DepthMoments);
+}
+
+/// Accumulates the quasi-static term (normal or tangential) and tangential friction.
+struct DepthAccumulator<'a> {
+    k: f64,
+    /// Multiplier of the tangential term: 1 for the tangential law, mu_w for friction, 0 for none.
+    tangential_weight: f64,
+    frame: &'a Frame,
+    force: Vector3<f64>,
+    torque: Vector3<f64>,
+    /// Whether to add the normal term.
+    normal: bool,
+    tangential_count: usize,
+}
+
+impl RegionSink for DepthAccumulator<'_> {
+    #[inline]
+    fn add(&mut self, n: &Vector3<f64>, m: &DepthMoments) {
+        if self.normal {
+            self.force -= n * (self.k * m.z);
+            self.torque -= m.zr.cross(n) * self.k;
+        }
+        if self.tangential_weight > 0.0 {
+            // Unit tangential velocity at the centroid of the region.
+            let c = m.ar / m.area;
+            let vel = self.frame.velocity(&c);
+            let vt = vel - n * n.dot(&vel);
+            let speed = vt.norm();
+            if speed > self.frame.tol && speed.is_finite() {
+                let t = vt / speed;
+                let kf = self.k * self.tangential_weight;
+                self.force -= t * (kf * m.z);
+                self.torque -= m.zr.cross(&t) * kf;
+                self.tangential_count += 1;
+            }
+        }
+    }
+}
+
+/// A vertex of a clipped polygon: position (body frame), depth and normal speed.
+#[derive(Clone, Copy, Default)]
+struct PVtx {
+    p: Vector3<f64>,
+    z: f64,
+    s: f64,
+}
+
+/// Keeps the part of `poly` where `key > thr` (Sutherland-Hodgman on one half-plane).
+fn clip(poly: &[PVtx], out: &mut [PVtx; 8], key: fn(&PVtx) -> f64, thr: f64) -> usize {
+    let mut m = 0;
+    let count = poly.len();
+    for i in 0..count {
+        let a = poly[i];
+        let b = poly[(i + 1) % count];
+        let fa = key(&a) - thr;
+        let fb = key(&b) - thr;
+        if fa > 0.0 {
+            out[m] = a;
+            m += 1;
+        }
+        if (fa > 0.0) != (fb > 0.0) {
+            // fa != fb here, and the weight lies in [0, 1].
+            let t = fa / (fa - fb);
+            out[m] = PVtx {
+                p: a.p + (b.p - a.p) * t,
+                z: a.z + (b.z - a.z) * t,
+                s: a.s + (b.s - a.s) * t,
+            };
+            m += 1;
+        }
+    }
+    m
+}
+
+/// The submerged part of facet `i` where the normal speed exceeds `thr`
+/// (clipping only against the planes that cut it). Returns the vertex count.
+fn facet_region(
+    facets: &FacetMesh,
+    frame: &Frame,
+    i: usize,
+    n: &Vector3<f64>,
+    thr: f64,
+    out: &mut [PVtx; 8],
+) -> usize {
+    let mut tri = [PVtx::default(); 3];
+    for (k, q) in facets.corners[i].iter().enumerate() {
+        tri[k] = PVtx {
+            p: q.coords,
+            z: frame.depth(&q.coords),
+            s: n.dot(&frame.velocity(&q.coords)),
+        };
+    }
+    let mut tmp = [PVtx::default(); 8];
+    let mut m;
+    if tri.iter().all(|t| t.z > 0.0) {
+        tmp[..3].copy_from_slice(&tri);
+        m = 3;
+    } else {
+        m = clip(&tri, &mut tmp, |t| t.z, 0.0);
+    }
+    if m < 3 {
+        return 0;
+    }
+    if tmp[..m].iter().all(|t| t.s > thr) {
+        out[..m].copy_from_slice(&tmp[..m]);
+    } else {
+        let src = tmp;
+        m = clip(&src[..m], out, |t| t.s, thr);
+    }
+    if m < 3 {
+        0
+    } else {
+        m
+    }
+}
+
+/// Depth moments of a convex polygon lying in a plane with unit normal `n`.
+fn polygon_moments(poly: &[PVtx], n: &Vector3<f64>) -> DepthMoments {
+    let mut out = DepthMoments {
+        z: 0.0,
+        zr: Vector3::zeros(),
+        area: 0.0,
+        ar: Vector3::zeros(),
+    };
+    let a = &poly[0];
+    for k in 1..poly.len() - 1 {
+        let b = &poly[k];
+        let c = &poly[k + 1];
+        let area = 0.5 * (b.p - a.p).cross(&(c.p - a.p)).dot(n);
+        let zc = (a.z + b.z + c.z) / 3.0;
+        let rc = (a.p + b.p + c.p) / 3.0;
+        out.z += area * zc;
+        out.zr += (a.p * a.z + b.p * b.z + c.p * c.z + rc * (9.0 * zc)) * (area / 12.0);
+        out.area += area;
+        out.ar += rc * area;
+    }
+    out
+}
+
+/// Integrates the depth moments over the submerged part of every facet where
+/// `n . v > thr`, feeding them to `sink`. Returns (facets used, facets clipped).
+fn integrate_region<S: RegionSink>(
+    facets: &FacetMesh,
+    frame: &Frame,
+    thr: f64,
+    sink: &mut S,
+) -> (usize, usize) {
+    let h = &facets.hot;
+    let (ux, uy, uz) = (frame.u.x, frame.u.y, frame.u.z);
+    let mut used = 0;
+    let mut clipped = 0;
+    let mut poly = [PVtx::default(); 8];
+    for i in 0..h.area.len() {
+        let c = Vector3::new(h.cx[i], h.cy[i], h.cz[i]);
+        let zc = frame.h0 - (ux * c.x + uy * c.y + uz * c.z);
+        let r = h.radius[i];
+        if zc + r <= 0.0 {
+            continue; // wholly above the surface
+        }
+        let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
+        let sc = n.dot(&frame.velocity(&c));
+        let spread = frame.w_norm * r;
+        if sc + spread <= thr {
+            continue; // wholly trailing
+        }
+        if zc - r >= 0.0 && sc - spread > thr {
+            // Wholly submerged and leading: exact moments from the precomputed data.
+            let a = h.area[i];
+            let ju = Vector3::new(
+                h.jxx[i] * ux + h.jxy[i] * uy + h.jxz[i] * uz,
+                h.jxy[i] * ux + h.jyy[i] * uy + h.jyz[i] * uz,
+                h.jxz[i] * ux + h.jyz[i] * uy + h.jzz[i] * uz,
+            );
+            let m = DepthMoments {
+                z: a * zc,
+                zr: c * (a * zc) - ju,
+                area: a,
+                ar: c * a,
+            };
+            sink.add(&n, &m);
+            used += 1;
+            continue;
+        }
+        let count = facet_region(facets, frame, i, &n, thr, &mut poly);
+        if count >= 3 {
+            let m = polygon_moments(&poly[..count], &n);
+            if m.area > 0.0 {
+                sink.add(&n, &m);
+                used += 1;
+                clipped += 1;
+            }
+        }
+    }
+    (used, clipped)
+}
+
+/// Degree-3 rule on a triangle (exact for cubics): weights of vertices,
+/// edge midpoints and the centroid.
+const W_VERTEX: f64 = 1.0 / 20.0;
+const W_MIDPOINT: f64 = 2.0 / 15.0;
+const W_CENTROID: f64 = 9.0 / 20.0;
+
+/// Inertial drag `-C rho (n . v)^2 n dA` on leading submerged elements.
+/// Returns (force, torque about the origin, facets used, facets clipped), body frame.
+fn drag(
+    facets: &FacetMesh,
+    frame: &Frame,
+    c_rho: f64,
+) -> (Vector3<f64>, Vector3<f64>, usize, usize) {
+    let h = &facets.hot;
+    let mut force = Vector3::zeros();
+    let mut torque = Vector3::zeros();
+    let mut used = 0;
+    let mut clipped = 0;
+    let mut poly = [PVtx::default(); 8];
+    let rotating = frame.w_norm > 0.0;
+    for i in 0..h.area.len() {
+        let c = Vector3::new(h.cx[i], h.cy[i], h.cz[i]);
+        let zc = frame.depth(&c);
+        let r = h.radius[i];
+        if zc + r <= 0.0 {
+            continue;
+        }
+        let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
+        let sc = n.dot(&frame.velocity(&c));
+        let spread = frame.w_norm * r;
+        if sc + spread <= frame.tol {
+            continue;
+        }
+        // integral of s^2 dA and of s^2 r dA over the region
+        let (s2, s2r) = if zc - r >= 0.0 && sc - spread > frame.tol {
+            if rotating {
+                let p = &facets.corners[i];
+                let tri = [
+                    PVtx {
+                        p: p[0].coords,
+                        z: 0.0,
+                        s: n.dot(&frame.velocity(&p[0].coords)),
+                    },
+                    PVtx {
+                        p: p[1].coords,
+                        z: 0.0,
+                        s: n.dot(&frame.velocity(&p[1].coords)),
+                    },
+                    PVtx {
+                        p: p[2].coords,
+                        z: 0.0,
+                        s: n.dot(&frame.velocity(&p[2].coords)),
+                    },
+                ];
+                cubic_moments(&tri, &n)
+            } else {
+                let a = h.area[i] * sc * sc;
+                (a, c * a)
+            }
+        } else {
+            let count = facet_region(facets, frame, i, &n, frame.tol, &mut poly);
+            if count < 3 {
+                continue;
+            }
+            clipped += 1;
+            cubic_moments(&poly[..count], &n)
+        };
+        force -= n * (c_rho * s2);
+        torque -= s2r.cross(&n) * c_rho;
+        used += 1;
+    }
+    (force, torque, used, clipped)
+}
+
+/// integral s^2 dA and integral s^2 r dA over a convex polygon (s linear), exact.
+fn cubic_moments(poly: &[PVtx], n: &Vector3<f64>) -> (f64, Vector3<f64>) {
+    let mut s2 = 0.0;
+    let mut s2r = Vector3::zeros();
+    let a = &poly[0];
+    for k in 1..poly.len() - 1 {
+        let b = &poly[k];
+        let c = &poly[k + 1];
+        let area = 0.5 * (b.p - a.p).cross(&(c.p - a.p)).dot(n);
+        let mut add = |w: f64, p: Vector3<f64>, s: f64| {
+            s2 += w * area * s * s;
+            s2r += p * (w * area * s * s);
+        };
+        for v in [a, b, c] {
+            add(W_VERTEX, v.p, v.s);
+        }
+        for (x, y) in [(a, b), (b, c), (c, a)] {
+            add(W_MIDPOINT, (x.p + y.p) * 0.5, 0.5 * (x.s + y.s));
+        }
+        add(W_CENTROID, (a.p + b.p + c.p) / 3.0, (a.s + b.s + c.s) / 3.0);
+    }
+    (s2, s2r)
+}
