@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use nalgebra::{Point3, Vector3};
-use sandsim_law::{evaluate, FacetMesh, Medium, TriMesh};
+use sandsim_law::{evaluate, BodyState, FacetMesh, Medium, TriMesh};
 
 /// Float rounding over a few thousand facets stays far below this; any
 /// approximation in the integration (e.g. centroid rules on clipped facets) is far above.
@@ -173,6 +173,161 @@ fn prisms_and_pyramids_match_their_exact_integrals() {
                 checked >= 1,
                 "{sides}-gon: no orientation had a corner down"
             );
+        }
+    }
+}
+
+/// integral of z r dA over the parallelogram p0 + s e1 + t e2 (s, t in [0, 1]) with
+/// depth z = h0 - up . r: the bilinear parameterisation integrated by hand.
+fn parallelogram_moment(
+    p0: Vector3<f64>,
+    e1: Vector3<f64>,
+    e2: Vector3<f64>,
+    h0: f64,
+    up: Vector3<f64>,
+) -> (f64, Vector3<f64>) {
+    let area = e1.cross(&e2).norm();
+    let z0 = h0 - up.dot(&p0);
+    let (a, b) = (-up.dot(&e1), -up.dot(&e2));
+    let z_int = z0 + a / 2.0 + b / 2.0;
+    let zr = p0 * z0
+        + (e1 + e2) * (z0 / 2.0)
+        + p0 * (a / 2.0)
+        + e1 * (a / 3.0)
+        + e2 * (a / 4.0)
+        + p0 * (b / 2.0)
+        + e1 * (b / 4.0)
+        + e2 * (b / 3.0);
+    (area * z_int, zr * area)
+}
+
+#[test]
+fn buried_box_moving_obliquely_matches_the_face_by_face_integral() {
+    let medium = Medium::default();
+    let k = medium.pressure_gradient();
+    let size = Vector3::new(0.05, 0.03, 0.02);
+    let h = size / 2.0;
+    for rpy in [[0.3, -0.4, 0.9], [1.1, 0.2, -2.0]] {
+        let world_from_body = pose([0.02, -0.01, -0.15], rpy);
+        let dir = Vector3::new(0.6, -0.3, -0.74).normalize();
+        let up = world_from_body.rotation.inverse() * Vector3::z();
+        let dir_body = world_from_body.rotation.inverse() * dir;
+        let h0 = -world_from_body.translation.vector.z;
+        // Six faces as (outward normal, corner, edge 1, edge 2) in the body frame.
+        let faces = [
+            (
+                Vector3::x(),
+                Vector3::new(h.x, -h.y, -h.z),
+                Vector3::new(0.0, size.y, 0.0),
+                Vector3::new(0.0, 0.0, size.z),
+            ),
+            (
+                -Vector3::x(),
+                Vector3::new(-h.x, -h.y, -h.z),
+                Vector3::new(0.0, size.y, 0.0),
+                Vector3::new(0.0, 0.0, size.z),
+            ),
+            (
+                Vector3::y(),
+                Vector3::new(-h.x, h.y, -h.z),
+                Vector3::new(size.x, 0.0, 0.0),
+                Vector3::new(0.0, 0.0, size.z),
+            ),
+            (
+                -Vector3::y(),
+                Vector3::new(-h.x, -h.y, -h.z),
+                Vector3::new(size.x, 0.0, 0.0),
+                Vector3::new(0.0, 0.0, size.z),
+            ),
+            (
+                Vector3::z(),
+                Vector3::new(-h.x, -h.y, h.z),
+                Vector3::new(size.x, 0.0, 0.0),
+                Vector3::new(0.0, size.y, 0.0),
+            ),
+            (
+                -Vector3::z(),
+                Vector3::new(-h.x, -h.y, -h.z),
+                Vector3::new(size.x, 0.0, 0.0),
+                Vector3::new(0.0, size.y, 0.0),
+            ),
+        ];
+        let mut force = Vector3::zeros();
+        let mut torque = Vector3::zeros();
+        for (n, p0, e1, e2) in faces {
+            if n.dot(&dir_body) > 0.0 {
+                let (z, zr) = parallelogram_moment(p0, e1, e2, h0, up);
+                force -= n * (k * z);
+                torque -= zr.cross(&n) * k;
+            }
+        }
+        let (force, torque) = (
+            world_from_body.rotation * force,
+            world_from_body.rotation * torque,
+        );
+        for edge in [1.0, 0.0071, 0.0023] {
+            let body = facets(TriMesh::cuboid(size, edge).unwrap());
+            let e = evaluate(
+                &medium,
+                &body,
+                &BodyState::translating(world_from_body, dir * 0.1),
+            );
+            assert!(
+                (e.wrench.force - force).norm() < EXACT * force.norm(),
+                "edge {edge}: {:?} vs {force:?}",
+                e.wrench.force
+            );
+            assert!(
+                (e.wrench.torque - torque).norm() < EXACT * force.norm() * 0.05,
+                "edge {edge}: {:?} vs {torque:?}",
+                e.wrench.torque
+            );
+        }
+    }
+}
+
+#[test]
+fn rotating_box_wrench_is_the_same_at_every_subdivision() {
+    // Rotation makes n.v vary linearly over each face: the kernel clips faces at
+    // the line n.v = 0 and integrates the drag (quadratic, cubic moment) exactly,
+    // so subdividing the faces must not change the wrench.
+    let medium = sandsim_law::MediumParams {
+        drag: 2.0,
+        effects: sandsim_law::Effects::quasi_static().with(sandsim_law::Effect::InertialDrag),
+        ..sandsim_law::MediumParams::default()
+    }
+    .validate()
+    .unwrap();
+    let size = Vector3::new(0.05, 0.03, 0.02);
+    for (height, rpy) in [(-0.15, [0.3, -0.4, 0.9]), (0.004, [0.2, 0.1, -0.3])] {
+        let state = BodyState {
+            world_from_body: pose([0.0, 0.0, height], rpy),
+            linear_velocity: Vector3::new(0.05, -0.02, -0.04),
+            angular_velocity: Vector3::new(1.5, -2.0, 3.0),
+        };
+        let reference = evaluate(
+            &medium,
+            &facets(TriMesh::cuboid(size, 1.0).unwrap()),
+            &state,
+        );
+        assert!(
+            reference.stats.clipped_facets > 0,
+            "the leading line must cut some faces"
+        );
+        for edge in [0.0071, 0.0023] {
+            let e = evaluate(
+                &medium,
+                &facets(TriMesh::cuboid(size, edge).unwrap()),
+                &state,
+            );
+            let f = reference.wrench.force.norm();
+            assert!(
+                (e.wrench.force - reference.wrench.force).norm() < EXACT * f,
+                "edge {edge}: {:?} vs {:?}",
+                e.wrench.force,
+                reference.wrench.force
+            );
+            assert!((e.wrench.torque - reference.wrench.torque).norm() < EXACT * f * 0.05);
         }
     }
 }

@@ -1,0 +1,122 @@
+//! Invalid medium parameters are rejected with an error naming the field.
+use sandsim_law::{MediumError, MediumParams};
+
+fn field_of(e: MediumError) -> &'static str {
+    match e {
+        MediumError::NonFinite { field, .. }
+        | MediumError::NotPositive { field, .. }
+        | MediumError::Negative { field, .. } => field,
+        MediumError::Fluidised { .. } => "airflow",
+    }
+}
+
+#[test]
+fn every_bad_value_names_its_field() {
+    let base = MediumParams::default();
+    let cases: Vec<(MediumParams, &str)> = vec![
+        (
+            MediumParams {
+                alpha: f64::NAN,
+                ..base.clone()
+            },
+            "alpha",
+        ),
+        (
+            MediumParams {
+                alpha: 0.0,
+                ..base.clone()
+            },
+            "alpha",
+        ),
+        (
+            MediumParams {
+                friction: -0.4,
+                ..base.clone()
+            },
+            "friction",
+        ),
+        (
+            MediumParams {
+                density: -1480.0,
+                ..base.clone()
+            },
+            "density",
+        ),
+        (
+            MediumParams {
+                density: f64::INFINITY,
+                ..base.clone()
+            },
+            "density",
+        ),
+        (
+            MediumParams {
+                gravity: 0.0,
+                ..base.clone()
+            },
+            "gravity",
+        ),
+        (
+            MediumParams {
+                surface: f64::NAN,
+                ..base.clone()
+            },
+            "surface",
+        ),
+        (
+            MediumParams {
+                airflow: 1.0,
+                ..base.clone()
+            },
+            "airflow",
+        ),
+        (
+            MediumParams {
+                airflow: 1.5,
+                ..base.clone()
+            },
+            "airflow",
+        ),
+        (
+            MediumParams {
+                airflow: f64::NEG_INFINITY,
+                ..base.clone()
+            },
+            "airflow",
+        ),
+        (
+            MediumParams {
+                drag: -2.0,
+                ..base.clone()
+            },
+            "drag",
+        ),
+        (
+            MediumParams {
+                wall_friction: -0.1,
+                ..base.clone()
+            },
+            "wall_friction",
+        ),
+    ];
+    for (params, field) in cases {
+        let err = params.validate().expect_err(field);
+        let text = err.to_string();
+        assert!(text.contains(field), "{text}");
+        assert_eq!(field_of(err), field);
+    }
+}
+
+#[test]
+fn down_flow_and_near_fluidised_values_are_valid() {
+    for airflow in [-1.0, -0.5, 0.0, 0.95, 0.999] {
+        let m = MediumParams {
+            airflow,
+            ..MediumParams::default()
+        }
+        .validate()
+        .unwrap();
+        assert!((m.airflow_factor() - (1.0 - airflow)).abs() < 1e-15);
+        assert!(m.pressure_gradient() > 0.0);
+    }
+}
