@@ -25,7 +25,7 @@ pub const SPHERE_TANGENTIAL_OFFSET: f64 = 1.0 - 4.0 / (3.0 * PI);
 /// The airflow factor `1 - U/Uc` by which a sub-fluidising up-flow scales the
 /// quasi-static force; `None` for U/Uc >= 1 (fluidised: the law does not apply) or non-finite input.
 pub fn airflow_factor(airflow: f64) -> Option<f64> {
-    (airflow.is_finite() && airflow < 1.0).then(|| 1.0 - airflow)
+    (airflow.is_finite() && airflow < 1.0).then_some(1.0 - airflow)
 }
 
 /// Normal law, flat-bottomed cylinder of radius `radius` (m): `K pi R^2 z` at any depth

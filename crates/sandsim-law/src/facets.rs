@@ -30,6 +30,8 @@ pub struct FacetMesh {
     volume: f64,
     area: f64,
     reach: f64,
+    center: Point3<f64>,
+    center_radius: f64,
     report: MeshReport,
 }
 
@@ -44,6 +46,10 @@ pub(crate) struct Hot {
     pub nx: Vec<f64>,
     pub ny: Vec<f64>,
     pub nz: Vec<f64>,
+    /// c x n, m (for the normal speed under rotation and the moment).
+    pub mx: Vec<f64>,
+    pub my: Vec<f64>,
+    pub mz: Vec<f64>,
     /// Area, m^2.
     pub area: Vec<f64>,
     /// Largest distance from the centroid to a vertex, m.
@@ -56,6 +62,9 @@ pub(crate) struct Hot {
     pub jxy: Vec<f64>,
     pub jxz: Vec<f64>,
     pub jyz: Vec<f64>,
+    /// Q_k = (J e_k) x n for k = x, y, z, m^4: `q[3 k + c]` is component c of Q_k,
+    /// so that `(J u) x n = sum_k u_k Q_k`.
+    pub q: [Vec<f64>; 9],
 }
 
 impl FacetMesh {
@@ -83,6 +92,9 @@ impl FacetMesh {
             &mut hot.jxy,
             &mut hot.jxz,
             &mut hot.jyz,
+            &mut hot.mx,
+            &mut hot.my,
+            &mut hot.mz,
         ] {
             v.reserve_exact(n);
         }
@@ -116,6 +128,27 @@ impl FacetMesh {
             hot.nz.push(normal.z);
             hot.area.push(area);
             hot.radius.push(radius);
+            let m = c.coords.cross(&normal);
+            hot.mx.push(m.x);
+            hot.my.push(m.y);
+            hot.mz.push(m.z);
+            let jm = nalgebra::Matrix3::new(
+                j(0, 0),
+                j(0, 1),
+                j(0, 2),
+                j(0, 1),
+                j(1, 1),
+                j(1, 2),
+                j(0, 2),
+                j(1, 2),
+                j(2, 2),
+            );
+            for k in 0..3 {
+                let qk = jm.column(k).into_owned().cross(&normal);
+                for comp in 0..3 {
+                    hot.q[3 * k + comp].push(qk[comp]);
+                }
+            }
             hot.jxx.push(j(0, 0));
             hot.jyy.push(j(1, 1));
             hot.jzz.push(j(2, 2));
@@ -132,6 +165,10 @@ impl FacetMesh {
             aabb_min = aabb_min.inf(p);
             aabb_max = aabb_max.sup(p);
         }
+        let center = Point3::from(
+            mesh.vertices.iter().map(|p| p.coords).sum::<Vector3<f64>>()
+                / mesh.vertices.len().max(1) as f64,
+        );
         FacetMesh {
             hot,
             corners,
@@ -144,6 +181,12 @@ impl FacetMesh {
                 .vertices
                 .iter()
                 .map(|p| p.coords.norm())
+                .fold(0.0, f64::max),
+            center,
+            center_radius: mesh
+                .vertices
+                .iter()
+                .map(|p| (p - center).norm())
                 .fold(0.0, f64::max),
             report,
         }
@@ -172,6 +215,17 @@ impl FacetMesh {
     /// Largest distance of a vertex from the body origin, m.
     pub fn reach(&self) -> f64 {
         self.reach
+    }
+
+    /// Mean of the vertices (body frame, m): a point fixed in the solid,
+    /// whatever body frame describes it.
+    pub fn center(&self) -> Point3<f64> {
+        self.center
+    }
+
+    /// Largest distance of a vertex from [`FacetMesh::center`], m.
+    pub fn center_radius(&self) -> f64 {
+        self.center_radius
     }
 
     /// What [`TriMesh::prepare`] did to the input mesh.

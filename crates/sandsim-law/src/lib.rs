@@ -34,6 +34,7 @@
 pub mod analytic;
 mod facets;
 pub mod impact;
+mod kernel;
 mod medium;
 pub mod mesh;
 pub mod validation;

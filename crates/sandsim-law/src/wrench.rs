@@ -25,8 +25,9 @@
 //!
 //! **Neutral elements.** An element is *leading* when its normal velocity
 //! `n . v` exceeds `NEUTRAL_TOLERANCE * v_ref`, where
-//! `v_ref = |v| + |omega| r_max` (`r_max`: the largest distance of a vertex from
-//! the body origin). Elements within the band are neutral: the normal law and
+//! `v_ref = |v_c| + |omega| r_c` (`v_c`: the velocity of the mean of the
+//! vertices, `r_c`: the largest distance of a vertex from it; both independent
+//! of the body frame). Elements within the band are neutral: the normal law and
 //! the drag skip them (a plate's edge face moving sideways exerts no lift), the
 //! tangential law includes them (it acts on `n . v >= 0`). The band absorbs the
 //! rounding of rotation matrices (~1e-16) and nothing physical.
@@ -34,6 +35,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use crate::facets::FacetMesh;
+use crate::kernel::{normal_law_lanes, LaneFrame};
 use crate::medium::{Effect, Law, Medium};
 
 /// Relative width of the band of normal velocities treated as neutral (see the module doc).
@@ -209,18 +211,18 @@ pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evalu
     let v = rot_inv * state.linear_velocity;
     let w = rot_inv * state.angular_velocity;
     let w_norm = w.norm();
-    let r_max = facets.reach();
+    // Speed scale of the body, independent of the choice of body frame.
+    let v_ref = (v + w.cross(&facets.center().coords)).norm() + w_norm * facets.center_radius();
     let frame = Frame {
         u,
         h0,
         v,
         w,
         w_norm,
-        tol: NEUTRAL_TOLERANCE * (v.norm() + w_norm * r_max),
+        tol: NEUTRAL_TOLERANCE * v_ref,
     };
     let mut force = Vector3::zeros();
     let mut torque = Vector3::zeros();
-    stats.submerged_facets = count_submerged(facets, &frame);
 
     let k = medium.pressure_gradient();
     let friction = if medium.has(Effect::TangentialFriction) {
@@ -228,8 +230,18 @@ pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evalu
     } else {
         0.0
     };
+    let mut counted = false;
     if medium.has(Effect::QuasiStatic) {
         match medium.law() {
+            Law::Normal if friction == 0.0 => {
+                let (f, t, used, clipped, submerged) = normal_law(facets, &frame, k);
+                force += f;
+                torque += t;
+                stats.quasi_static_facets = used;
+                stats.clipped_facets += clipped;
+                stats.submerged_facets = submerged;
+                counted = true;
+            }
             Law::Normal => {
                 let mut acc = DepthAccumulator {
                     k,
@@ -282,6 +294,9 @@ pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evalu
             }
         }
     }
+    if !counted {
+        stats.submerged_facets = count_submerged(facets, &frame);
+    }
     if medium.has(Effect::InertialDrag) && medium.drag_density() > 0.0 {
         let (f, t, used, clipped) = drag(facets, &frame, medium.drag_density());
         force += f;
@@ -297,6 +312,83 @@ pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evalu
         },
         stats,
     }
+}
+
+/// The normal law through the lane kernel. Returns (force, torque about the
+/// origin, facets used, facets clipped, facets submerged), body frame.
+fn normal_law(
+    facets: &FacetMesh,
+    frame: &Frame,
+    k: f64,
+) -> (Vector3<f64>, Vector3<f64>, usize, usize, usize) {
+    let mut force = Vector3::zeros();
+    let mut torque = Vector3::zeros();
+    let mut clipped = 0;
+    let mut band_submerged = 0;
+    let mut exact_slow = 0;
+    let mut poly = [PVtx::default(); 8];
+    let lane_frame = LaneFrame {
+        u: [frame.u.x, frame.u.y, frame.u.z],
+        h0: frame.h0,
+        v: [frame.v.x, frame.v.y, frame.v.z],
+        w: [frame.w.x, frame.w.y, frame.w.z],
+        w_norm: frame.w_norm,
+        thr: frame.tol,
+    };
+    let h = &facets.hot;
+    let mut slow = |i: usize| {
+        let p = &facets.corners[i];
+        let z = p.map(|q| frame.depth(&q.coords));
+        if z.iter().all(|&d| d <= 0.0) {
+            return; // wholly above the surface after all
+        }
+        let c = Vector3::new(h.cx[i], h.cy[i], h.cz[i]);
+        let zc = frame.depth(&c);
+        if zc - h.radius[i] < 0.0 {
+            band_submerged += 1; // not counted by the lanes as wholly submerged
+        }
+        let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
+        let s = if frame.w_norm == 0.0 {
+            [n.dot(&frame.v); 3]
+        } else {
+            p.map(|q| n.dot(&frame.velocity(&q.coords)))
+        };
+        if s.iter().all(|&x| x <= frame.tol) {
+            return; // wholly trailing
+        }
+        if z.iter().all(|&d| d >= 0.0) && s.iter().all(|&x| x > frame.tol) {
+            // Wholly submerged and leading after all: the closed form.
+            let a = h.area[i];
+            let ju = Vector3::new(
+                h.jxx[i] * frame.u.x + h.jxy[i] * frame.u.y + h.jxz[i] * frame.u.z,
+                h.jxy[i] * frame.u.x + h.jyy[i] * frame.u.y + h.jyz[i] * frame.u.z,
+                h.jxz[i] * frame.u.x + h.jyz[i] * frame.u.y + h.jzz[i] * frame.u.z,
+            );
+            force -= n * (k * a * zc);
+            torque -= (c * (a * zc) - ju).cross(&n) * k;
+            exact_slow += 1;
+            return;
+        }
+        let count = facet_region(facets, frame, i, &n, frame.tol, &mut poly);
+        if count >= 3 {
+            let m = polygon_moments(&poly[..count], &n);
+            if m.area > 0.0 {
+                force -= n * (k * m.z);
+                torque -= m.zr.cross(&n) * k;
+                clipped += 1;
+            }
+        }
+    };
+    let sums = normal_law_lanes(facets, &lane_frame, &mut slow);
+    force -= sums.force * k;
+    torque -= sums.moment * k;
+    (
+        force,
+        torque,
+        sums.fast + exact_slow + clipped,
+        clipped,
+        sums.submerged + band_submerged,
+    )
 }
 
 fn count_submerged(facets: &FacetMesh, frame: &Frame) -> usize {

@@ -1,0 +1,232 @@
+//! The hot loop of the normal law: facets streamed in lanes of `L`, branch-free
+//! classification, per-lane accumulators the compiler keeps in vector
+//! registers, and a scalar fallback only for the few facets that straddle the
+//! surface or the leading line. Compiled for AVX-512 and AVX2+FMA as well as
+//! the baseline, and chosen at run time.
+//!
+//! For a facet wholly submerged and leading, with weight `w = A z_c`:
+//! `F -= K w n` and `T -= K (w (c x n) - (J u) x n)`, where
+//! `(J u) x n = sum_k u_k Q_k` with `Q_k = (J e_k) x n` precomputed, so the
+//! kernel forms `(J u) x n` with nine multiply-adds per facet.
+
+use nalgebra::Vector3;
+
+use crate::facets::FacetMesh;
+
+/// Sums produced by the lane loop (body frame, before the factor -K).
+#[derive(Default)]
+pub(crate) struct LaneSums {
+    /// sum of w n over fast facets, m^3
+    pub force: Vector3<f64>,
+    /// sum of w (c x n) - (J u) x n over fast facets, m^4
+    pub moment: Vector3<f64>,
+    /// Fast facets.
+    pub fast: usize,
+    /// Fast or trailing facets wholly below the surface.
+    pub submerged: usize,
+}
+
+/// Inputs of the lane loop, body frame.
+#[derive(Clone, Copy)]
+pub(crate) struct LaneFrame {
+    pub u: [f64; 3],
+    pub h0: f64,
+    pub v: [f64; 3],
+    pub w: [f64; 3],
+    pub w_norm: f64,
+    pub thr: f64,
+}
+
+/// Runs the lane loop; calls `slow(i)` for every facet that needs clipping or
+/// an exact vertex test (straddling the surface, or partly leading).
+pub(crate) fn normal_law_lanes(
+    facets: &FacetMesh,
+    f: &LaneFrame,
+    slow: &mut dyn FnMut(usize),
+) -> LaneSums {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports the features the function is compiled for.
+            return unsafe { lanes_avx512(facets, f, slow) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: as above.
+            return unsafe { lanes_avx2(facets, f, slow) };
+        }
+    }
+    lanes::<4, false>(facets, f, slow)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
+unsafe fn lanes_avx512(facets: &FacetMesh, f: &LaneFrame, slow: &mut dyn FnMut(usize)) -> LaneSums {
+    lanes::<8, true>(facets, f, slow)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn lanes_avx2(facets: &FacetMesh, f: &LaneFrame, slow: &mut dyn FnMut(usize)) -> LaneSums {
+    lanes::<4, true>(facets, f, slow)
+}
+
+/// Multiply-add, fused where the CPU has FMA (one rounding), plain otherwise
+/// (a fused `mul_add` without hardware support is a slow library call).
+#[inline(always)]
+fn madd<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FUSED {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
+/// Chunks of L facets per block: slow facets are handled between blocks, so
+/// that the block loop makes no call and keeps its sums in registers.
+const BLOCK: usize = 32;
+
+#[inline(always)]
+fn lanes<const L: usize, const FUSED: bool>(
+    facets: &FacetMesh,
+    f: &LaneFrame,
+    slow: &mut dyn FnMut(usize),
+) -> LaneSums {
+    let h = &facets.hot;
+    let n = h.area.len();
+    let [ux, uy, uz] = f.u;
+    let [vx, vy, vz] = f.v;
+    let [wx, wy, wz] = f.w;
+    let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
+    let mut total = [0.0f64; 8];
+    let chunks = n / L;
+    let mut block = 0;
+    while block < chunks {
+        let end = (block + BLOCK).min(chunks);
+        let mut flags = [false; BLOCK];
+        let mut fx = [0.0; L];
+        let mut fy = [0.0; L];
+        let mut fz = [0.0; L];
+        let mut tx = [0.0; L];
+        let mut ty = [0.0; L];
+        let mut tz = [0.0; L];
+        let mut fast = [0.0; L];
+        let mut sub = [0.0; L];
+        for ch in block..end {
+            let base = ch * L;
+            let mut any_slow = false;
+            // Slices of exactly L elements let the compiler drop bounds checks.
+            let s = base..base + L;
+            let (cx, cy, cz) = (&h.cx[s.clone()], &h.cy[s.clone()], &h.cz[s.clone()]);
+            let (nx, ny, nz) = (&h.nx[s.clone()], &h.ny[s.clone()], &h.nz[s.clone()]);
+            let (mx, my, mz) = (&h.mx[s.clone()], &h.my[s.clone()], &h.mz[s.clone()]);
+            let (area, rad) = (&h.area[s.clone()], &h.radius[s.clone()]);
+            let q: [&[f64]; 9] = std::array::from_fn(|k| &h.q[k][s.clone()]);
+            for j in 0..L {
+                let zc = h0 - madd::<FUSED>(ux, cx[j], madd::<FUSED>(uy, cy[j], uz * cz[j]));
+                let r = rad[j];
+                let sc = madd::<FUSED>(
+                    nx[j],
+                    vx,
+                    madd::<FUSED>(
+                        ny[j],
+                        vy,
+                        madd::<FUSED>(
+                            nz[j],
+                            vz,
+                            madd::<FUSED>(mx[j], wx, madd::<FUSED>(my[j], wy, mz[j] * wz)),
+                        ),
+                    ),
+                );
+                let spread = wn * r;
+                let full = zc - r >= 0.0;
+                let emerged = zc + r <= 0.0;
+                let lead = sc - spread > thr;
+                let trail = sc + spread <= thr;
+                let is_fast = full & lead;
+                any_slow |= !(emerged | (full & (lead | trail)));
+                let one = if is_fast { 1.0 } else { 0.0 };
+                let wgt = one * area[j] * zc;
+                // (J u) x n = sum_k u_k Q_k
+                let cxn = madd::<FUSED>(ux, q[0][j], madd::<FUSED>(uy, q[3][j], uz * q[6][j]));
+                let cyn = madd::<FUSED>(ux, q[1][j], madd::<FUSED>(uy, q[4][j], uz * q[7][j]));
+                let czn = madd::<FUSED>(ux, q[2][j], madd::<FUSED>(uy, q[5][j], uz * q[8][j]));
+                fx[j] = madd::<FUSED>(wgt, nx[j], fx[j]);
+                fy[j] = madd::<FUSED>(wgt, ny[j], fy[j]);
+                fz[j] = madd::<FUSED>(wgt, nz[j], fz[j]);
+                tx[j] = madd::<FUSED>(wgt, mx[j], madd::<FUSED>(-one, cxn, tx[j]));
+                ty[j] = madd::<FUSED>(wgt, my[j], madd::<FUSED>(-one, cyn, ty[j]));
+                tz[j] = madd::<FUSED>(wgt, mz[j], madd::<FUSED>(-one, czn, tz[j]));
+                fast[j] += one;
+                sub[j] += if full { 1.0 } else { 0.0 };
+            }
+            flags[ch - block] = any_slow;
+        }
+        for (t, a) in total
+            .iter_mut()
+            .zip([&fx, &fy, &fz, &tx, &ty, &tz, &fast, &sub])
+        {
+            *t += a.iter().sum::<f64>();
+        }
+        for (ch, &flag) in (block..end).zip(flags.iter()) {
+            if flag {
+                for i in ch * L..(ch + 1) * L {
+                    if needs_slow(h, f, i) {
+                        slow(i);
+                    }
+                }
+            }
+        }
+        block = end;
+    }
+    // The last n % L facets, one at a time.
+    for i in chunks * L..n {
+        let zc = h0 - (ux * h.cx[i] + uy * h.cy[i] + uz * h.cz[i]);
+        let r = h.radius[i];
+        let sc =
+            h.nx[i] * vx + h.ny[i] * vy + h.nz[i] * vz + h.mx[i] * wx + h.my[i] * wy + h.mz[i] * wz;
+        let full = zc - r >= 0.0;
+        if full && sc - wn * r > thr {
+            let wgt = h.area[i] * zc;
+            let corr: [f64; 3] =
+                std::array::from_fn(|c| ux * h.q[c][i] + uy * h.q[3 + c][i] + uz * h.q[6 + c][i]);
+            total[0] += wgt * h.nx[i];
+            total[1] += wgt * h.ny[i];
+            total[2] += wgt * h.nz[i];
+            total[3] += wgt * h.mx[i] - corr[0];
+            total[4] += wgt * h.my[i] - corr[1];
+            total[5] += wgt * h.mz[i] - corr[2];
+            total[6] += 1.0;
+        }
+        if full {
+            total[7] += 1.0;
+        }
+        if needs_slow(h, f, i) {
+            slow(i);
+        }
+    }
+    LaneSums {
+        force: Vector3::new(total[0], total[1], total[2]),
+        moment: Vector3::new(total[3], total[4], total[5]),
+        fast: total[6] as usize,
+        submerged: total[7] as usize,
+    }
+}
+
+#[inline(always)]
+fn needs_slow(h: &crate::facets::Hot, f: &LaneFrame, i: usize) -> bool {
+    let zc = f.h0 - (f.u[0] * h.cx[i] + f.u[1] * h.cy[i] + f.u[2] * h.cz[i]);
+    let r = h.radius[i];
+    let sc = h.nx[i] * f.v[0]
+        + h.ny[i] * f.v[1]
+        + h.nz[i] * f.v[2]
+        + h.mx[i] * f.w[0]
+        + h.my[i] * f.w[1]
+        + h.mz[i] * f.w[2];
+    let spread = f.w_norm * r;
+    let full = zc - r >= 0.0;
+    let emerged = zc + r <= 0.0;
+    let lead = sc - spread > f.thr;
+    let trail = sc + spread <= f.thr;
+    !(emerged | (full & (lead | trail)))
+}
