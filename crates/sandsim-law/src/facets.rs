@@ -99,6 +99,7 @@ impl FacetMesh {
             v.reserve_exact(n);
         }
         let mut corners = Vec::with_capacity(n);
+        let mut skipped = 0usize;
         let mut volume = 0.0;
         let mut total_area = 0.0;
         for tri in &mesh.triangles {
@@ -110,8 +111,13 @@ impl FacetMesh {
             let cross = (p[1] - p[0]).cross(&(p[2] - p[0]));
             let double_area = cross.norm();
             let area = 0.5 * double_area;
-            // prepare() dropped degenerate facets, so double_area > 0 here.
             let normal = cross / double_area;
+            if double_area.is_nan() || double_area <= 0.0 || !normal.iter().all(|x| x.is_finite()) {
+                // A zero-area sliver that prepare() had to keep to stay closed:
+                // it carries no force, and its normal is undefined. Skip it.
+                skipped += 1;
+                continue;
+            }
             let c = Point3::from((p[0].coords + p[1].coords + p[2].coords) / 3.0);
             let d = [p[0] - c, p[1] - c, p[2] - c];
             let radius = d.iter().map(|v| v.norm()).fold(0.0, f64::max);
@@ -159,6 +165,7 @@ impl FacetMesh {
             volume += p[0].coords.dot(&p[1].coords.cross(&p[2].coords)) / 6.0;
             total_area += area;
         }
+        debug_assert!(skipped <= report.kept_degenerate);
         let mut aabb_min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
         let mut aabb_max = -aabb_min;
         for p in &mesh.vertices {

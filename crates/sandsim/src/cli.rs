@@ -1,0 +1,161 @@
+//! The `sandsim` command line.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use sandsim_law::{evaluate, BodyState};
+use serde_json::json;
+
+use crate::scene::{self, SceneError};
+use crate::validate;
+
+/// Granular ground for robot simulation: the resistive force of Brzinski,
+/// Mayor & Durian (PRL 2013) on triangulated bodies. SI units, z up.
+#[derive(Parser, Debug)]
+#[command(name = "sandsim", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// The granular wrench on every body of a world at its initial state (no stepping).
+    Force {
+        /// Scene file (TOML).
+        world: PathBuf,
+        /// Print JSON: {"bodies":[{"name", "force", "torque", "facets", "submerged_facets"}]}.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The paper's fifteen intruders against the closed forms; exits 1 on any miss.
+    Validate {
+        /// Folder for the plots and validate.json.
+        #[arg(long, default_value = "out/validate")]
+        out: PathBuf,
+        /// Print the JSON summary instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// What went wrong, and with which exit status.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input (scene, mesh, arguments): status 2.
+    Input(String),
+    /// A check missed or an output could not be written: status 1.
+    Runtime(anyhow::Error),
+}
+
+impl From<SceneError> for Failure {
+    fn from(e: SceneError) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        Failure::Runtime(e)
+    }
+}
+
+impl From<std::io::Error> for Failure {
+    fn from(e: std::io::Error) -> Self {
+        Failure::Runtime(e.into())
+    }
+}
+
+/// Runs the command line; `Ok(true)` for success, `Ok(false)` for a failed check.
+pub fn run(cli: Cli) -> Result<bool, Failure> {
+    match cli.command {
+        Some(Command::Force { world, json }) => force(&world, json).map(|()| true),
+        Some(Command::Validate { out, json }) => run_validate(&out, json),
+        None => {
+            // Until the rapier plugin lands, the default job is the validation.
+            run_validate(&PathBuf::from("out/validate"), false)
+        }
+    }
+}
+
+fn run_validate(out: &std::path::Path, json: bool) -> Result<bool, Failure> {
+    let report = validate::run(out)?;
+    let mut stdout = std::io::stdout().lock();
+    if json {
+        writeln!(
+            stdout,
+            "{}",
+            serde_json::to_string_pretty(&report.json).context("json")?
+        )?;
+    } else {
+        write!(stdout, "{}", report.text)?;
+        writeln!(
+            stdout,
+            "plots and validate.json written to {}/",
+            out.display()
+        )?;
+        for f in &report.written {
+            writeln!(stdout, "  {}", f.display())?;
+        }
+    }
+    Ok(report.passed)
+}
+
+fn force(world: &std::path::Path, json: bool) -> Result<(), Failure> {
+    let scene = scene::load(world)?;
+    let mut out = Vec::new();
+    for body in &scene.bodies {
+        let facets = body.facets(&scene.file)?;
+        let state = BodyState {
+            world_from_body: body.world_from_body,
+            linear_velocity: body.velocity,
+            angular_velocity: body.angular_velocity,
+        };
+        let e = evaluate(&scene.medium, &facets, &state);
+        if !e.wrench.is_finite() {
+            return Err(Failure::Runtime(anyhow::anyhow!(
+                "non-finite wrench on body {:?}",
+                body.name
+            )));
+        }
+        out.push((body.name.clone(), e, facets.len()));
+    }
+    let mut stdout = std::io::stdout().lock();
+    if json {
+        let bodies: Vec<_> = out
+            .iter()
+            .map(|(name, e, n)| {
+                json!({
+                    "name": name,
+                    "force": [e.wrench.force.x, e.wrench.force.y, e.wrench.force.z],
+                    "torque": [e.wrench.torque.x, e.wrench.torque.y, e.wrench.torque.z],
+                    "facets": n,
+                    "submerged_facets": e.stats.submerged_facets,
+                })
+            })
+            .collect();
+        writeln!(
+            stdout,
+            "{}",
+            serde_json::to_string_pretty(&json!({ "bodies": bodies })).context("json")?
+        )?;
+    } else {
+        writeln!(
+            stdout,
+            "{}: granular wrench at the initial state (world frame; torque about the body origin)",
+            world.display()
+        )?;
+        for (name, e, n) in &out {
+            let f = e.wrench.force;
+            let t = e.wrench.torque;
+            writeln!(
+                stdout,
+                "  {name}: F = [{:.6}, {:.6}, {:.6}] N, T = [{:.6}, {:.6}, {:.6}] N m, {} of {n} facets submerged",
+                f.x, f.y, f.z, t.x, t.y, t.z, e.stats.submerged_facets
+            )?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,142 @@
+//! SVG plots (plotters' SVG backend needs no system library or font).
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use plotters::prelude::*;
+
+/// One series: a line (analytic) or points (computed).
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// (x, y) pairs.
+    pub points: Vec<(f64, f64)>,
+    /// Points (true) or a line (false).
+    pub markers: bool,
+    /// Colour index into the palette; the line and points of one intruder share it.
+    pub color: usize,
+}
+
+/// Writes an x-y plot with linear or log axes to `path` (SVG).
+pub fn xy_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+    log: bool,
+) -> Result<()> {
+    let all = series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for &(x, y) in all {
+        if x.is_finite() && y.is_finite() && (!log || (x > 0.0 && y > 0.0)) {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if x0.is_nan() || x1.is_nan() || x0 >= x1 {
+        x1 = x0 + 1.0;
+    }
+    if y0.is_nan() || y1.is_nan() || y0 >= y1 {
+        y1 = y0 + 1.0;
+    }
+    let root = SVGBackend::new(path, (900, 640)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let draw = |root: &DrawingArea<SVGBackend, plotters::coord::Shift>| -> Result<(), String> {
+        let mut builder = ChartBuilder::on(root);
+        builder
+            .caption(title, ("sans-serif", 22))
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(72);
+        if log {
+            let mut chart = builder
+                .build_cartesian_2d(
+                    (x0 * 0.8..x1 * 1.25).log_scale(),
+                    (y0 * 0.5..y1 * 2.0).log_scale(),
+                )
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_mesh()
+                .x_desc(x_label)
+                .y_desc(y_label)
+                .draw()
+                .map_err(|e| e.to_string())?;
+            draw_series(&mut chart, series)?;
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()
+                .map_err(|e| e.to_string())?;
+        } else {
+            let pad = 0.04 * (y1 - y0);
+            let mut chart = builder
+                .build_cartesian_2d(x0.min(0.0)..x1 * 1.02, y0.min(0.0)..y1 + pad)
+                .map_err(|e| e.to_string())?;
+            chart
+                .configure_mesh()
+                .x_desc(x_label)
+                .y_desc(y_label)
+                .draw()
+                .map_err(|e| e.to_string())?;
+            draw_series(&mut chart, series)?;
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperLeft)
+                .draw()
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+        Ok(())
+    };
+    draw(&root)
+        .map_err(|e| anyhow::anyhow!("{e}"))
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn draw_series<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    series: &[Series],
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate<From = (f64, f64)>,
+{
+    for s in series {
+        let color = Palette99::pick(s.color).to_rgba();
+        if s.markers {
+            chart
+                .draw_series(
+                    s.points
+                        .iter()
+                        .map(|&(x, y)| Circle::new((x, y), 4, color.stroke_width(2))),
+                )
+                .map_err(|e| e.to_string())?
+                .label(s.label.clone())
+                .legend(move |(x, y)| Circle::new((x + 8, y), 4, color.stroke_width(2)));
+        } else {
+            chart
+                .draw_series(LineSeries::new(
+                    s.points.iter().copied(),
+                    color.stroke_width(2),
+                ))
+                .map_err(|e| e.to_string())?
+                .label(s.label.clone())
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,632 @@
+//! Scene files (`worlds/*.toml`): parsing and validation.
+//!
+//! Every error names the file and the field at fault, e.g.
+//! `worlds/drop.toml: bodies[1].radius: must be > 0, got -0.01`.
+
+use std::collections::HashSet;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use sandsim_law::{Effect, Effects, FacetMesh, Law, Medium, MediumParams, TriMesh};
+use serde::Deserialize;
+
+/// Facet edge length of generated primitives when a body gives no
+/// `resolution`, as a fraction of its size (radius, or a cone's base radius).
+pub const DEFAULT_EDGE_FRACTION: f64 = 1.0 / 50.0;
+
+/// A scene-file error: the file, the dotted path of the field, and what is wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneError {
+    /// The scene file.
+    pub file: PathBuf,
+    /// Dotted path of the field at fault, e.g. `bodies[0].radius` (empty for the whole file).
+    pub field: String,
+    /// What is wrong, one line.
+    pub message: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.field.is_empty() {
+            write!(f, "{}: {}", self.file.display(), self.message)
+        } else {
+            write!(
+                f,
+                "{}: {}: {}",
+                self.file.display(),
+                self.field,
+                self.message
+            )
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    simulation: Option<RawSimulation>,
+    medium: Option<RawMedium>,
+    #[serde(default)]
+    bodies: Vec<RawBody>,
+    robots: Option<toml::Value>,
+    ros2: Option<toml::Value>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSimulation {
+    timestep: Option<f64>,
+    duration: Option<f64>,
+    gravity: Option<[f64; 3]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMedium {
+    alpha: Option<f64>,
+    friction: Option<f64>,
+    density: Option<f64>,
+    surface: Option<f64>,
+    floor: Option<f64>,
+    airflow: Option<f64>,
+    drag: Option<f64>,
+    effects: Option<Vec<String>>,
+    law: Option<String>,
+    wall_friction: Option<f64>,
+    saturation_depth: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBody {
+    name: String,
+    shape: String,
+    radius: Option<f64>,
+    height: Option<f64>,
+    half_angle_deg: Option<f64>,
+    size: Option<[f64; 3]>,
+    mesh: Option<String>,
+    mass: Option<f64>,
+    position: Option<[f64; 3]>,
+    orientation_rpy_deg: Option<[f64; 3]>,
+    velocity: Option<[f64; 3]>,
+    angular_velocity: Option<[f64; 3]>,
+    motion: Option<String>,
+    resolution: Option<f64>,
+}
+
+/// Time stepping of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulation {
+    /// Time step, s.
+    pub timestep: f64,
+    /// Simulated duration, s.
+    pub duration: f64,
+    /// Gravity, m/s^2, world frame (along -z).
+    pub gravity: Vector3<f64>,
+}
+
+/// How a body moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Motion {
+    /// Integrated under gravity and the granular force.
+    Dynamic,
+    /// Prescribed constant velocity (e.g. quasi-static lowering).
+    Kinematic,
+}
+
+/// The geometry of a body, in its body frame (m).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// Sphere of `radius`, centred on the origin.
+    Sphere {
+        /// Radius, m.
+        radius: f64,
+    },
+    /// Cylinder along z, centred on the origin.
+    Cylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Height, m.
+        height: f64,
+    },
+    /// Cone along z, apex down at -height/2, base at +height/2.
+    Cone {
+        /// Base radius, m.
+        radius: f64,
+        /// Height, m.
+        height: f64,
+    },
+    /// Box centred on the origin.
+    Box {
+        /// Full edge lengths, m.
+        size: Vector3<f64>,
+    },
+    /// A closed triangle mesh from a file, used as written in its own frame.
+    Mesh {
+        /// Path of the mesh file (resolved against the scene file's folder).
+        path: PathBuf,
+    },
+}
+
+impl Shape {
+    /// Characteristic size (m) for the default resolution.
+    fn size(&self) -> Option<f64> {
+        match self {
+            Shape::Sphere { radius }
+            | Shape::Cylinder { radius, .. }
+            | Shape::Cone { radius, .. } => Some(*radius),
+            Shape::Box { size } => Some(size.max()),
+            Shape::Mesh { .. } => None,
+        }
+    }
+}
+
+/// A validated body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    /// Unique name.
+    pub name: String,
+    /// Geometry.
+    pub shape: Shape,
+    /// Mass, kg (needed to simulate a dynamic body).
+    pub mass: Option<f64>,
+    /// Initial pose of the body frame in the world.
+    pub world_from_body: Isometry3<f64>,
+    /// Initial velocity of the body origin, m/s, world frame.
+    pub velocity: Vector3<f64>,
+    /// Initial angular velocity, rad/s, world frame.
+    pub angular_velocity: Vector3<f64>,
+    /// How it moves.
+    pub motion: Motion,
+    /// Facet edge length of a generated primitive, m (`None` for meshes).
+    pub resolution: Option<f64>,
+    /// Whether `resolution` came from the default rule.
+    pub default_resolution: bool,
+    index: usize,
+}
+
+impl Body {
+    /// Builds the body's facet mesh. Errors name the scene file, the field and the mesh file.
+    pub fn facets(&self, scene_file: &Path) -> Result<FacetMesh, SceneError> {
+        let at = |field: &str, message: String| SceneError {
+            file: scene_file.to_path_buf(),
+            field: format!("bodies[{}].{field}", self.index),
+            message,
+        };
+        let edge = self.resolution.unwrap_or(f64::INFINITY);
+        let generated = match &self.shape {
+            Shape::Sphere { radius } => TriMesh::sphere(*radius, edge),
+            Shape::Cylinder { radius, height } => TriMesh::cylinder(*radius, *height, edge),
+            Shape::Cone { radius, height } => TriMesh::cone(*radius, *height, edge),
+            Shape::Box { size } => TriMesh::cuboid(*size, edge),
+            Shape::Mesh { path } => {
+                let mesh = TriMesh::load(path)
+                    .map_err(|e| at("mesh", format!("{}: {e}", path.display())))?;
+                return FacetMesh::new(mesh)
+                    .map_err(|e| at("mesh", format!("{}: {e}", path.display())));
+            }
+        };
+        let mesh = generated.map_err(|e| at("resolution", e.to_string()))?;
+        FacetMesh::new(mesh).map_err(|e| at("shape", e.to_string()))
+    }
+}
+
+/// A validated scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The file it was read from.
+    pub file: PathBuf,
+    /// Time stepping.
+    pub simulation: Simulation,
+    /// The granular medium.
+    pub medium: Medium,
+    /// Height of the rigid floor of the bed, m, if any.
+    pub floor: Option<f64>,
+    /// The bodies.
+    pub bodies: Vec<Body>,
+}
+
+/// Reads and validates a scene file.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: path.to_path_buf(),
+        field: String::new(),
+        message: format!("cannot read the scene file: {e}"),
+    })?;
+    parse(&text, path)
+}
+
+/// Line and column (1-based) of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Parses and validates scene text; `path` names the file in errors and
+/// anchors relative mesh paths.
+pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+    let fail = |field: String, message: String| SceneError {
+        file: path.to_path_buf(),
+        field,
+        message,
+    };
+    let de = toml::Deserializer::parse(text).map_err(|e| {
+        let at = e
+            .span()
+            .map(|s| {
+                let (l, c) = line_col(text, s.start);
+                format!(" (line {l}, column {c})")
+            })
+            .unwrap_or_default();
+        fail(
+            String::new(),
+            format!("malformed TOML: {}{at}", e.message().trim()),
+        )
+    })?;
+    let raw: RawScene = serde_path_to_error::deserialize(de).map_err(|e| {
+        let field = e.path().to_string();
+        let field = if field == "." { String::new() } else { field };
+        let inner = e.into_inner();
+        let at = inner
+            .span()
+            .map(|s| {
+                let (l, c) = line_col(text, s.start);
+                format!(" (line {l}, column {c})")
+            })
+            .unwrap_or_default();
+        fail(field, format!("{}{at}", inner.message().trim()))
+    })?;
+    if raw.robots.is_some() {
+        return Err(fail(
+            "robots".into(),
+            "URDF robots are not supported by this version of sandsim (bodies only)".into(),
+        ));
+    }
+    if raw.ros2.is_some() {
+        return Err(fail(
+            "ros2".into(),
+            "the ROS 2 bridge is not part of this version of sandsim".into(),
+        ));
+    }
+    let simulation = simulation(raw.simulation, &fail)?;
+    let (medium, floor) = medium(raw.medium, simulation.gravity.norm(), &fail)?;
+    let dir = path.parent().unwrap_or_else(|| Path::new(""));
+    let mut names = HashSet::new();
+    let mut bodies = Vec::with_capacity(raw.bodies.len());
+    for (index, b) in raw.bodies.into_iter().enumerate() {
+        let body = body(b, index, dir, &fail)?;
+        if !names.insert(body.name.clone()) {
+            return Err(fail(
+                format!("bodies[{index}].name"),
+                format!("duplicate body name {:?}", body.name),
+            ));
+        }
+        bodies.push(body);
+    }
+    Ok(Scene {
+        file: path.to_path_buf(),
+        simulation,
+        medium,
+        floor,
+        bodies,
+    })
+}
+
+type Fail<'a> = &'a dyn Fn(String, String) -> SceneError;
+
+fn finite(fail: Fail, field: &str, v: f64) -> Result<f64, SceneError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(fail(
+            field.into(),
+            format!("must be a finite number, got {v}"),
+        ))
+    }
+}
+
+fn positive(fail: Fail, field: &str, v: f64) -> Result<f64, SceneError> {
+    finite(fail, field, v)?;
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(fail(field.into(), format!("must be > 0, got {v}")))
+    }
+}
+
+fn vec3(fail: Fail, field: &str, v: [f64; 3]) -> Result<Vector3<f64>, SceneError> {
+    for (i, x) in v.iter().enumerate() {
+        finite(fail, &format!("{field}[{i}]"), *x)?;
+    }
+    Ok(Vector3::from(v))
+}
+
+fn simulation(raw: Option<RawSimulation>, fail: Fail) -> Result<Simulation, SceneError> {
+    let raw = raw.unwrap_or(RawSimulation {
+        timestep: None,
+        duration: None,
+        gravity: None,
+    });
+    let timestep = positive(fail, "simulation.timestep", raw.timestep.unwrap_or(0.001))?;
+    let duration = positive(fail, "simulation.duration", raw.duration.unwrap_or(1.0))?;
+    let gravity = vec3(
+        fail,
+        "simulation.gravity",
+        raw.gravity.unwrap_or([0.0, 0.0, -9.81]),
+    )?;
+    if gravity.x != 0.0 || gravity.y != 0.0 || gravity.z >= 0.0 {
+        return Err(fail(
+            "simulation.gravity".into(),
+            format!(
+                "must point along -z (z is up, the free surface is horizontal), got {gravity:?}"
+            ),
+        ));
+    }
+    Ok(Simulation {
+        timestep,
+        duration,
+        gravity,
+    })
+}
+
+fn medium(raw: Option<RawMedium>, g: f64, fail: Fail) -> Result<(Medium, Option<f64>), SceneError> {
+    let d = MediumParams::default();
+    let Some(raw) = raw else {
+        let params = MediumParams { gravity: g, ..d };
+        return params
+            .validate()
+            .map(|m| (m, None))
+            .map_err(|e| fail("medium".into(), e.to_string()));
+    };
+    let mut effects = Effects::none();
+    match &raw.effects {
+        None => effects = Effects::quasi_static(),
+        Some(list) => {
+            for (i, name) in list.iter().enumerate() {
+                let field = format!("medium.effects[{i}]");
+                if name == "depth_saturation" {
+                    return Err(fail(
+                        field,
+                        "effect \"depth_saturation\" is not implemented in this version of sandsim"
+                            .into(),
+                    ));
+                }
+                let effect = Effect::from_name(name).ok_or_else(|| {
+                    fail(
+                        field.clone(),
+                        format!(
+                            "unknown effect {name:?}, expected one of \"quasi_static\", \"inertial_drag\", \"tangential_friction\""
+                        ),
+                    )
+                })?;
+                if effects.contains(effect) {
+                    return Err(fail(field, format!("effect {name:?} is listed twice")));
+                }
+                effects = effects.with(effect);
+            }
+        }
+    }
+    let law = match raw.law.as_deref() {
+        None => Law::Normal,
+        Some(name) => Law::from_name(name).ok_or_else(|| {
+            fail(
+                "medium.law".into(),
+                format!("unknown law {name:?}, expected \"normal\" or \"tangential\""),
+            )
+        })?,
+    };
+    let params = MediumParams {
+        alpha: raw.alpha.unwrap_or(d.alpha),
+        friction: raw.friction.unwrap_or(d.friction),
+        density: raw.density.unwrap_or(d.density),
+        gravity: g,
+        surface: raw.surface.unwrap_or(d.surface),
+        airflow: raw.airflow.unwrap_or(d.airflow),
+        drag: raw.drag.unwrap_or(d.drag),
+        law,
+        effects,
+        wall_friction: raw.wall_friction.unwrap_or(d.wall_friction),
+    };
+    let medium = params.validate().map_err(|e| {
+        let field = match &e {
+            sandsim_law::MediumError::NonFinite { field, .. }
+            | sandsim_law::MediumError::NotPositive { field, .. }
+            | sandsim_law::MediumError::Negative { field, .. } => field,
+            sandsim_law::MediumError::Fluidised { .. } => "airflow",
+        };
+        let text = e.to_string();
+        let text = text
+            .split_once(' ')
+            .map_or(text.as_str(), |(_, rest)| rest)
+            .to_string();
+        fail(format!("medium.{field}"), text)
+    })?;
+    if let Some(l) = raw.saturation_depth {
+        positive(fail, "medium.saturation_depth", l)?;
+    }
+    let floor = match raw.floor {
+        None => None,
+        Some(f) => {
+            finite(fail, "medium.floor", f)?;
+            if f >= medium.surface() {
+                return Err(fail(
+                    "medium.floor".into(),
+                    format!(
+                        "must lie below the free surface ({} m), got {f}",
+                        medium.surface()
+                    ),
+                ));
+            }
+            Some(f)
+        }
+    };
+    Ok((medium, floor))
+}
+
+fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneError> {
+    let at = |name: &str| format!("bodies[{index}].{name}");
+    if b.name.trim().is_empty() {
+        return Err(fail(at("name"), "must not be empty".into()));
+    }
+    // Which of the optional geometry fields each shape takes.
+    let given = [
+        ("radius", b.radius.is_some()),
+        ("height", b.height.is_some()),
+        ("half_angle_deg", b.half_angle_deg.is_some()),
+        ("size", b.size.is_some()),
+        ("mesh", b.mesh.is_some()),
+    ];
+    let allowed: &[&str] = match b.shape.as_str() {
+        "sphere" => &["radius"],
+        "cylinder" => &["radius", "height"],
+        "cone" => &["radius", "height", "half_angle_deg"],
+        "box" => &["size"],
+        "mesh" => &["mesh"],
+        other => {
+            return Err(fail(
+                at("shape"),
+                format!("unknown shape {other:?}, expected one of \"sphere\", \"cylinder\", \"cone\", \"box\", \"mesh\""),
+            ))
+        }
+    };
+    for (name, present) in given {
+        if present && !allowed.contains(&name) {
+            return Err(fail(
+                at(name),
+                format!("is not used by shape {:?}", b.shape),
+            ));
+        }
+    }
+    let need = |name: &str, v: Option<f64>| -> Result<f64, SceneError> {
+        let v = v.ok_or_else(|| {
+            fail(
+                at(name),
+                format!("missing, required by shape {:?}", b.shape),
+            )
+        })?;
+        positive(fail, &at(name), v)
+    };
+    let shape = match b.shape.as_str() {
+        "sphere" => Shape::Sphere {
+            radius: need("radius", b.radius)?,
+        },
+        "cylinder" => Shape::Cylinder {
+            radius: need("radius", b.radius)?,
+            height: need("height", b.height)?,
+        },
+        "cone" => {
+            let height = need("height", b.height)?;
+            let radius = match (b.radius, b.half_angle_deg) {
+                (Some(_), Some(_)) => {
+                    return Err(fail(
+                        at("half_angle_deg"),
+                        "give either radius or half_angle_deg, not both".into(),
+                    ))
+                }
+                (Some(r), None) => positive(fail, &at("radius"), r)?,
+                (None, Some(deg)) => {
+                    let deg = positive(fail, &at("half_angle_deg"), deg)?;
+                    if deg >= 90.0 {
+                        return Err(fail(
+                            at("half_angle_deg"),
+                            format!("must be < 90, got {deg}"),
+                        ));
+                    }
+                    height * deg.to_radians().tan()
+                }
+                (None, None) => {
+                    return Err(fail(
+                        at("radius"),
+                        "missing: a cone needs radius or half_angle_deg".into(),
+                    ))
+                }
+            };
+            Shape::Cone { radius, height }
+        }
+        "box" => {
+            let size = b
+                .size
+                .ok_or_else(|| fail(at("size"), "missing, required by shape \"box\"".into()))?;
+            for (i, s) in size.iter().enumerate() {
+                positive(fail, &format!("{}[{i}]", at("size")), *s)?;
+            }
+            Shape::Box {
+                size: Vector3::from(size),
+            }
+        }
+        _ => {
+            let mesh = b
+                .mesh
+                .as_deref()
+                .ok_or_else(|| fail(at("mesh"), "missing, required by shape \"mesh\"".into()))?;
+            if mesh.trim().is_empty() {
+                return Err(fail(at("mesh"), "must name a mesh file".into()));
+            }
+            Shape::Mesh {
+                path: dir.join(mesh),
+            }
+        }
+    };
+    let mass = b.mass.map(|m| positive(fail, &at("mass"), m)).transpose()?;
+    let position = vec3(fail, &at("position"), b.position.unwrap_or([0.0; 3]))?;
+    let rpy = vec3(
+        fail,
+        &at("orientation_rpy_deg"),
+        b.orientation_rpy_deg.unwrap_or([0.0; 3]),
+    )?;
+    let velocity = vec3(fail, &at("velocity"), b.velocity.unwrap_or([0.0; 3]))?;
+    let angular_velocity = vec3(
+        fail,
+        &at("angular_velocity"),
+        b.angular_velocity.unwrap_or([0.0; 3]),
+    )?;
+    let motion = match b.motion.as_deref() {
+        None | Some("dynamic") => Motion::Dynamic,
+        Some("kinematic") => Motion::Kinematic,
+        Some(other) => {
+            return Err(fail(
+                at("motion"),
+                format!("unknown motion {other:?}, expected \"dynamic\" or \"kinematic\""),
+            ))
+        }
+    };
+    let (resolution, default_resolution) = match (&shape, b.resolution) {
+        (Shape::Mesh { .. }, Some(_)) => {
+            return Err(fail(
+                at("resolution"),
+                "a mesh is used as written; resolution applies to generated shapes".into(),
+            ))
+        }
+        (Shape::Mesh { .. }, None) => (None, false),
+        (_, Some(r)) => (Some(positive(fail, &at("resolution"), r)?), false),
+        // Flat faces are integrated exactly: a box needs no subdivision.
+        (Shape::Box { size }, None) => (Some(size.max()), true),
+        (s, None) => (s.size().map(|size| size * DEFAULT_EDGE_FRACTION), true),
+    };
+    let world_from_body = Isometry3::from_parts(
+        Translation3::from(position),
+        UnitQuaternion::from_euler_angles(
+            rpy.x.to_radians(),
+            rpy.y.to_radians(),
+            rpy.z.to_radians(),
+        ),
+    );
+    Ok(Body {
+        name: b.name,
+        shape,
+        mass,
+        world_from_body,
+        velocity,
+        angular_velocity,
+        motion,
+        resolution,
+        default_resolution,
+        index,
+    })
+}
