@@ -11,7 +11,11 @@ fn eval(s: &scene::Scene, body: &Body) -> Evaluation {
     evaluate(
         &s.medium,
         &facets,
-        &BodyState { world_from_body: body.world_from_body, linear_velocity: body.velocity, angular_velocity: body.angular_velocity },
+        &BodyState {
+            world_from_body: body.world_from_body,
+            linear_velocity: body.velocity,
+            angular_velocity: body.angular_velocity,
+        },
     )
 }
 
@@ -29,14 +33,25 @@ fn probes_match_their_closed_forms() {
     // inscribed 908-gon, area error (2 pi / 908)^2 / 6 = 8e-6.
     let cone = eval(&s, body("cone"));
     let exact = analytic::cone_force(k, 30f64.to_radians(), 0.05, 0.03);
-    assert!(rel(cone.wrench.force.z, exact) < 1e-5, "cone {} vs {exact}", cone.wrench.force.z);
+    assert!(
+        rel(cone.wrench.force.z, exact) < 1e-5,
+        "cone {} vs {exact}",
+        cone.wrench.force.z
+    );
 
     // Sphere: lowest point 2 cm deep, default resolution R/50: the inscribed
     // UV sphere's error at z/R = 0.79 is below 4e-4 (validate prints it).
     let sphere = eval(&s, body("sphere"));
     let exact = analytic::sphere_force(k, 0.0254, 0.02);
-    assert!(rel(sphere.wrench.force.z, exact) < 4e-4, "sphere {} vs {exact}", sphere.wrench.force.z);
-    assert!(sphere.wrench.force.z < exact, "inscribed meshes underestimate");
+    assert!(
+        rel(sphere.wrench.force.z, exact) < 4e-4,
+        "sphere {} vs {exact}",
+        sphere.wrench.force.z
+    );
+    assert!(
+        sphere.wrench.force.z < exact,
+        "inscribed meshes underestimate"
+    );
 
     // Foot pad from STL, wholly submerged with its top face just at the surface,
     // descending: the force is K times the column above its lower surface: its
@@ -44,7 +59,8 @@ fn probes_match_their_closed_forms() {
     // the thin layer between its top face and the surface (the STL's f32
     // coordinates put the top 1e-10 m below it).
     let pad = eval(&s, body("foot_pad"));
-    let mesh = TriMesh::load(&sandsim_acceptance::repo().join("robots/probes/foot_pad.stl")).unwrap();
+    let mesh =
+        TriMesh::load(&sandsim_acceptance::repo().join("robots/probes/foot_pad.stl")).unwrap();
     let volume: f64 = mesh
         .triangles
         .iter()
@@ -53,7 +69,8 @@ fn probes_match_their_closed_forms() {
             a.dot(&b.cross(&c)) / 6.0
         })
         .sum();
-    let top = mesh.vertices.iter().map(|p| p.z).fold(f64::MIN, f64::max) + body("foot_pad").world_from_body.translation.z;
+    let top = mesh.vertices.iter().map(|p| p.z).fold(f64::MIN, f64::max)
+        + body("foot_pad").world_from_body.translation.z;
     let top_area: f64 = mesh
         .triangles
         .iter()
@@ -63,7 +80,12 @@ fn probes_match_their_closed_forms() {
         })
         .sum();
     let volume = volume + top_area * (s.medium.surface() - top);
-    assert!(rel(pad.wrench.force.z, k * volume) < 1e-12, "pad {} vs {}", pad.wrench.force.z, k * volume);
+    assert!(
+        rel(pad.wrench.force.z, k * volume) < 1e-12,
+        "pad {} vs {}",
+        pad.wrench.force.z,
+        k * volume
+    );
     assert!(pad.wrench.force.xy().norm() < 1e-12 * pad.wrench.force.z);
 
     // Box foot, wholly buried and moving obliquely: its faces either lead or
@@ -84,6 +106,10 @@ fn probes_match_their_closed_forms() {
             }
         }
     }
-    assert!((e.wrench.force - force).norm() < 1e-12 * force.norm(), "box {:?} vs {force:?}", e.wrench.force);
+    assert!(
+        (e.wrench.force - force).norm() < 1e-12 * force.norm(),
+        "box {:?} vs {force:?}",
+        e.wrench.force
+    );
     let _ = PI;
 }

@@ -103,6 +103,8 @@ fn lanes<const L: usize, const FUSED: bool>(
     let mut block = 0;
     while block < chunks {
         let end = (block + BLOCK).min(chunks);
+        // Per-facet "needs the slow path" flags of this block, and per-chunk summaries.
+        let mut lane_flags = [[false; L]; BLOCK];
         let mut flags = [false; BLOCK];
         let mut fx = [0.0; L];
         let mut fy = [0.0; L];
@@ -114,7 +116,7 @@ fn lanes<const L: usize, const FUSED: bool>(
         let mut sub = [0.0; L];
         for ch in block..end {
             let base = ch * L;
-            let mut any_slow = false;
+            let mut lane_slow = [false; L];
             // Slices of exactly L elements let the compiler drop bounds checks.
             let s = base..base + L;
             let (cx, cy, cz) = (&h.cx[s.clone()], &h.cy[s.clone()], &h.cz[s.clone()]);
@@ -144,7 +146,7 @@ fn lanes<const L: usize, const FUSED: bool>(
                 let lead = sc - spread > thr;
                 let trail = sc + spread <= thr;
                 let is_fast = full & lead;
-                any_slow |= !(emerged | (full & (lead | trail)));
+                lane_slow[j] = !(emerged | (full & (lead | trail)));
                 let one = if is_fast { 1.0 } else { 0.0 };
                 let wgt = one * area[j] * zc;
                 // (J u) x n = sum_k u_k Q_k
@@ -160,7 +162,8 @@ fn lanes<const L: usize, const FUSED: bool>(
                 fast[j] += one;
                 sub[j] += if full { 1.0 } else { 0.0 };
             }
-            flags[ch - block] = any_slow;
+            flags[ch - block] = lane_slow.iter().any(|&x| x);
+            lane_flags[ch - block] = lane_slow;
         }
         for (t, a) in total
             .iter_mut()
@@ -168,11 +171,11 @@ fn lanes<const L: usize, const FUSED: bool>(
         {
             *t += a.iter().sum::<f64>();
         }
-        for (ch, &flag) in (block..end).zip(flags.iter()) {
+        for (ch, (&flag, lanes)) in (block..end).zip(flags.iter().zip(lane_flags.iter())) {
             if flag {
-                for i in ch * L..(ch + 1) * L {
-                    if needs_slow(h, f, i) {
-                        slow(i);
+                for (j, &s) in lanes.iter().enumerate() {
+                    if s {
+                        slow(ch * L + j);
                     }
                 }
             }

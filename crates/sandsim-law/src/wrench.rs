@@ -337,9 +337,9 @@ fn normal_law(
     };
     let h = &facets.hot;
     let mut slow = |i: usize| {
-        let p = &facets.corners[i];
-        let z = p.map(|q| frame.depth(&q.coords));
-        if z.iter().all(|&d| d <= 0.0) {
+        let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
+        let tri = facet_triangle(facets, frame, i, &n);
+        if tri.iter().all(|t| t.z <= 0.0) {
             return; // wholly above the surface after all
         }
         let c = Vector3::new(h.cx[i], h.cy[i], h.cz[i]);
@@ -347,16 +347,10 @@ fn normal_law(
         if zc - h.radius[i] < 0.0 {
             band_submerged += 1; // not counted by the lanes as wholly submerged
         }
-        let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
-        let s = if frame.w_norm == 0.0 {
-            [n.dot(&frame.v); 3]
-        } else {
-            p.map(|q| n.dot(&frame.velocity(&q.coords)))
-        };
-        if s.iter().all(|&x| x <= frame.tol) {
+        if tri.iter().all(|t| t.s <= frame.tol) {
             return; // wholly trailing
         }
-        if z.iter().all(|&d| d >= 0.0) && s.iter().all(|&x| x > frame.tol) {
+        if tri.iter().all(|t| t.z >= 0.0 && t.s > frame.tol) {
             // Wholly submerged and leading after all: the closed form.
             let a = h.area[i];
             let ju = Vector3::new(
@@ -369,14 +363,20 @@ fn normal_law(
             exact_slow += 1;
             return;
         }
-        let count = facet_region(facets, frame, i, &n, frame.tol, &mut poly);
-        if count >= 3 {
-            let m = polygon_moments(&poly[..count], &n);
-            if m.area > 0.0 {
-                force -= n * (k * m.z);
-                torque -= m.zr.cross(&n) * k;
-                clipped += 1;
+        let m = if tri.iter().all(|t| t.s > frame.tol) {
+            // Only the free surface cuts it: closed form.
+            surface_clip_moments(&tri, h.area[i])
+        } else {
+            let count = clip_region(&tri, frame.tol, &mut poly);
+            if count < 3 {
+                return;
             }
+            polygon_moments(&poly[..count], &n)
+        };
+        if m.area > 0.0 {
+            force -= n * (k * m.z);
+            torque -= m.zr.cross(&n) * k;
+            clipped += 1;
         }
     };
     let sums = normal_law_lanes(facets, &lane_frame, &mut slow);
@@ -501,6 +501,23 @@ fn clip(poly: &[PVtx], out: &mut [PVtx; 8], key: fn(&PVtx) -> f64, thr: f64) -> 
 
 /// The submerged part of facet `i` where the normal speed exceeds `thr`
 /// (clipping only against the planes that cut it). Returns the vertex count.
+/// Corners of facet `i` with their depths and normal speeds.
+fn facet_triangle(facets: &FacetMesh, frame: &Frame, i: usize, n: &Vector3<f64>) -> [PVtx; 3] {
+    let translating = frame.w_norm == 0.0;
+    let s0 = n.dot(&frame.v);
+    facets.corners[i].map(|q| PVtx {
+        p: q.coords,
+        z: frame.depth(&q.coords),
+        s: if translating {
+            s0
+        } else {
+            n.dot(&frame.velocity(&q.coords))
+        },
+    })
+}
+
+/// The submerged part of facet `i` where the normal speed exceeds `thr`
+/// (clipping only against the planes that cut it). Returns the vertex count.
 fn facet_region(
     facets: &FacetMesh,
     frame: &Frame,
@@ -509,21 +526,18 @@ fn facet_region(
     thr: f64,
     out: &mut [PVtx; 8],
 ) -> usize {
-    let mut tri = [PVtx::default(); 3];
-    for (k, q) in facets.corners[i].iter().enumerate() {
-        tri[k] = PVtx {
-            p: q.coords,
-            z: frame.depth(&q.coords),
-            s: n.dot(&frame.velocity(&q.coords)),
-        };
-    }
+    clip_region(&facet_triangle(facets, frame, i, n), thr, out)
+}
+
+/// The part of triangle `tri` below the surface where the normal speed exceeds `thr`.
+fn clip_region(tri: &[PVtx; 3], thr: f64, out: &mut [PVtx; 8]) -> usize {
     let mut tmp = [PVtx::default(); 8];
     let mut m;
     if tri.iter().all(|t| t.z > 0.0) {
-        tmp[..3].copy_from_slice(&tri);
+        tmp[..3].copy_from_slice(tri);
         m = 3;
     } else {
-        m = clip(&tri, &mut tmp, |t| t.z, 0.0);
+        m = clip(tri, &mut tmp, |t| t.z, 0.0);
     }
     if m < 3 {
         return 0;
@@ -531,13 +545,73 @@ fn facet_region(
     if tmp[..m].iter().all(|t| t.s > thr) {
         out[..m].copy_from_slice(&tmp[..m]);
     } else {
-        let src = tmp;
-        m = clip(&src[..m], out, |t| t.s, thr);
+        m = clip(&tmp[..m], out, |t| t.s, thr);
     }
     if m < 3 {
         0
     } else {
         m
+    }
+}
+
+/// Depth moments of the submerged part of a triangle of area `area` (m^2) cut by
+/// the free surface only: one corner below gives a small triangle; two below give
+/// the whole triangle minus the emerged tip (whose depth integrals are negative).
+fn surface_clip_moments(tri: &[PVtx; 3], area: f64) -> DepthMoments {
+    let below = tri.iter().filter(|t| t.z > 0.0).count();
+    let full = |tri: &[PVtx; 3]| {
+        let zc = (tri[0].z + tri[1].z + tri[2].z) / 3.0;
+        let rc = (tri[0].p + tri[1].p + tri[2].p) / 3.0;
+        DepthMoments {
+            z: area * zc,
+            zr: (tri[0].p * tri[0].z + tri[1].p * tri[1].z + tri[2].p * tri[2].z + rc * (9.0 * zc))
+                * (area / 12.0),
+            area,
+            ar: rc * area,
+        }
+    };
+    // The corner on its own side of the surface, and the other two.
+    let lone = |pick: &dyn Fn(&PVtx) -> bool| {
+        let k = (0..3).find(|&k| pick(&tri[k])).unwrap_or(0);
+        (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3])
+    };
+    // Triangle (a, q1, q2) with depths (a.z, 0, 0), q_i where the edges from a cross the surface.
+    let corner = |a: PVtx, b: PVtx, c: PVtx| {
+        let tb = a.z / (a.z - b.z);
+        let tc = a.z / (a.z - c.z);
+        let qb = a.p + (b.p - a.p) * tb;
+        let qc = a.p + (c.p - a.p) * tc;
+        let sub_area = area * tb * tc;
+        DepthMoments {
+            z: sub_area * a.z / 3.0,
+            zr: (a.p * 2.0 + qb + qc) * (sub_area * a.z / 12.0),
+            area: sub_area,
+            ar: (a.p + qb + qc) * (sub_area / 3.0),
+        }
+    };
+    match below {
+        3 => full(tri),
+        1 => {
+            let (a, b, c) = lone(&|t: &PVtx| t.z > 0.0);
+            corner(a, b, c)
+        }
+        2 => {
+            let (e, b, c) = lone(&|t: &PVtx| t.z <= 0.0);
+            let whole = full(tri);
+            let tip = corner(e, b, c);
+            DepthMoments {
+                z: whole.z - tip.z,
+                zr: whole.zr - tip.zr,
+                area: whole.area - tip.area,
+                ar: whole.ar - tip.ar,
+            }
+        }
+        _ => DepthMoments {
+            z: 0.0,
+            zr: Vector3::zeros(),
+            area: 0.0,
+            ar: Vector3::zeros(),
+        },
     }
 }
 

@@ -5,14 +5,19 @@ use std::process::Command;
 
 /// A fresh folder for one test, under cargo's per-target temporary directory.
 fn workdir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bad_input").join(name);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("bad_input")
+        .join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
 fn listing(dir: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     v.sort();
     v
 }
@@ -34,77 +39,151 @@ fn rejects(name: &str, scene: &str, extra: &[(&str, &[u8])], field: &str) -> Str
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr).to_string();
-    assert_eq!(out.status.code(), Some(2), "{name}: status {:?}, stderr {stderr}", out.status);
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{name}: status {:?}, stderr {stderr}",
+        out.status
+    );
     assert!(out.stdout.is_empty(), "{name}: wrote to stdout");
     assert!(!stderr.contains("panicked"), "{name}: {stderr}");
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(lines.len(), 1, "{name}: expected one line, got {stderr:?}");
-    assert!(lines[0].contains("world.toml"), "{name}: file not named: {}", lines[0]);
-    assert!(lines[0].contains(field), "{name}: field {field} not named: {}", lines[0]);
+    assert!(
+        lines[0].contains("world.toml"),
+        "{name}: file not named: {}",
+        lines[0]
+    );
+    assert!(
+        lines[0].contains(field),
+        "{name}: field {field} not named: {}",
+        lines[0]
+    );
     assert_eq!(listing(&dir), before, "{name}: files were written");
     lines[0].to_string()
 }
 
-const SPHERE: &str = "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.02\nvelocity = [0.0, 0.0, -0.1]\n";
+const SPHERE: &str =
+    "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.02\nvelocity = [0.0, 0.0, -0.1]\n";
 
 #[test]
 fn malformed_toml() {
-    let line = rejects("malformed", "[[bodies]\nname = \"ball\"\n", &[], "malformed TOML");
+    let line = rejects(
+        "malformed",
+        "[[bodies]\nname = \"ball\"\n",
+        &[],
+        "malformed TOML",
+    );
     assert!(line.contains("line 1"), "{line}");
 }
 
 #[test]
 fn unknown_key() {
-    let line = rejects("unknown_key", &format!("{SPHERE}radiuss = 0.03\n"), &[], "bodies[0]");
+    let line = rejects(
+        "unknown_key",
+        &format!("{SPHERE}radiuss = 0.03\n"),
+        &[],
+        "bodies[0]",
+    );
     assert!(line.contains("radiuss"), "{line}");
 }
 
 #[test]
 fn unknown_section_key() {
-    rejects("unknown_medium_key", &format!("[medium]\ndensty = 1480.0\n{SPHERE}"), &[], "densty");
+    rejects(
+        "unknown_medium_key",
+        &format!("[medium]\ndensty = 1480.0\n{SPHERE}"),
+        &[],
+        "densty",
+    );
 }
 
 #[test]
 fn missing_required_field() {
-    rejects("missing_radius", "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\n", &[], "bodies[0].radius");
+    rejects(
+        "missing_radius",
+        "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\n",
+        &[],
+        "bodies[0].radius",
+    );
 }
 
 #[test]
 fn missing_shape() {
-    let line = rejects("missing_shape", "[[bodies]]\nname = \"ball\"\nradius = 0.02\n", &[], "bodies[0]");
+    let line = rejects(
+        "missing_shape",
+        "[[bodies]]\nname = \"ball\"\nradius = 0.02\n",
+        &[],
+        "bodies[0]",
+    );
     assert!(line.contains("shape"), "{line}");
 }
 
 #[test]
 fn non_finite_number() {
-    rejects("nan_radius", "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\nradius = nan\n", &[], "bodies[0].radius");
+    rejects(
+        "nan_radius",
+        "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\nradius = nan\n",
+        &[],
+        "bodies[0].radius",
+    );
 }
 
 #[test]
 fn non_finite_vector_component() {
-    rejects("inf_velocity", &SPHERE.replace("[0.0, 0.0, -0.1]", "[0.0, inf, -0.1]"), &[], "bodies[0].velocity[1]");
+    rejects(
+        "inf_velocity",
+        &SPHERE.replace("[0.0, 0.0, -0.1]", "[0.0, inf, -0.1]"),
+        &[],
+        "bodies[0].velocity[1]",
+    );
 }
 
 #[test]
 fn non_finite_medium_value() {
-    rejects("inf_alpha", &format!("[medium]\nalpha = inf\n{SPHERE}"), &[], "medium.alpha");
+    rejects(
+        "inf_alpha",
+        &format!("[medium]\nalpha = inf\n{SPHERE}"),
+        &[],
+        "medium.alpha",
+    );
 }
 
 #[test]
 fn airflow_at_or_above_one() {
-    let line = rejects("airflow_one", &format!("[medium]\nairflow = 1.0\n{SPHERE}"), &[], "medium.airflow");
+    let line = rejects(
+        "airflow_one",
+        &format!("[medium]\nairflow = 1.0\n{SPHERE}"),
+        &[],
+        "medium.airflow",
+    );
     assert!(line.contains("fluidised"), "{line}");
-    rejects("airflow_big", &format!("[medium]\nairflow = 1.7\n{SPHERE}"), &[], "medium.airflow");
+    rejects(
+        "airflow_big",
+        &format!("[medium]\nairflow = 1.7\n{SPHERE}"),
+        &[],
+        "medium.airflow",
+    );
 }
 
 #[test]
 fn negative_density() {
-    rejects("negative_density", &format!("[medium]\ndensity = -1480.0\n{SPHERE}"), &[], "medium.density");
+    rejects(
+        "negative_density",
+        &format!("[medium]\ndensity = -1480.0\n{SPHERE}"),
+        &[],
+        "medium.density",
+    );
 }
 
 #[test]
 fn negative_size() {
-    rejects("negative_radius", &SPHERE.replace("radius = 0.02", "radius = -0.02"), &[], "bodies[0].radius");
+    rejects(
+        "negative_radius",
+        &SPHERE.replace("radius = 0.02", "radius = -0.02"),
+        &[],
+        "bodies[0].radius",
+    );
     rejects(
         "negative_box",
         "[[bodies]]\nname = \"b\"\nshape = \"box\"\nsize = [0.1, -0.1, 0.02]\n",
@@ -115,17 +194,32 @@ fn negative_size() {
 
 #[test]
 fn wrong_type() {
-    rejects("string_radius", &SPHERE.replace("radius = 0.02", "radius = \"big\""), &[], "bodies[0].radius");
+    rejects(
+        "string_radius",
+        &SPHERE.replace("radius = 0.02", "radius = \"big\""),
+        &[],
+        "bodies[0].radius",
+    );
 }
 
 #[test]
 fn field_not_used_by_the_shape() {
-    rejects("sphere_height", &format!("{SPHERE}height = 0.1\n"), &[], "bodies[0].height");
+    rejects(
+        "sphere_height",
+        &format!("{SPHERE}height = 0.1\n"),
+        &[],
+        "bodies[0].height",
+    );
 }
 
 #[test]
 fn duplicate_body_name() {
-    rejects("duplicate", &format!("{SPHERE}{SPHERE}"), &[], "bodies[1].name");
+    rejects(
+        "duplicate",
+        &format!("{SPHERE}{SPHERE}"),
+        &[],
+        "bodies[1].name",
+    );
 }
 
 fn mesh_scene(file: &str) -> String {
@@ -148,45 +242,88 @@ fn stl(triangles: &[[[f64; 3]; 3]]) -> Vec<u8> {
 
 /// A tetrahedron wound outward.
 fn tetrahedron() -> Vec<[[f64; 3]; 3]> {
-    let (a, b, c, d) = ([0.0, 0.0, 0.0], [0.03, 0.0, 0.0], [0.0, 0.03, 0.0], [0.0, 0.0, 0.03]);
+    let (a, b, c, d) = (
+        [0.0, 0.0, 0.0],
+        [0.03, 0.0, 0.0],
+        [0.0, 0.03, 0.0],
+        [0.0, 0.0, 0.03],
+    );
     vec![[a, c, b], [a, b, d], [a, d, c], [b, c, d]]
 }
 
 #[test]
 fn missing_mesh_file() {
-    let line = rejects("missing_mesh", &mesh_scene("nowhere.stl"), &[], "bodies[0].mesh");
+    let line = rejects(
+        "missing_mesh",
+        &mesh_scene("nowhere.stl"),
+        &[],
+        "bodies[0].mesh",
+    );
     assert!(line.contains("nowhere.stl"), "{line}");
 }
 
 #[test]
 fn empty_mesh_file() {
-    let line = rejects("empty_mesh", &mesh_scene("empty.stl"), &[("empty.stl", b"")], "bodies[0].mesh");
+    let line = rejects(
+        "empty_mesh",
+        &mesh_scene("empty.stl"),
+        &[("empty.stl", b"")],
+        "bodies[0].mesh",
+    );
     assert!(line.contains("empty.stl"), "{line}");
 }
 
 #[test]
 fn non_closed_mesh() {
     let open = stl(&tetrahedron()[..3]);
-    let line = rejects("open_mesh", &mesh_scene("open.stl"), &[("open.stl", &open)], "bodies[0].mesh");
-    assert!(line.contains("open.stl") && line.contains("closed"), "{line}");
+    let line = rejects(
+        "open_mesh",
+        &mesh_scene("open.stl"),
+        &[("open.stl", &open)],
+        "bodies[0].mesh",
+    );
+    assert!(
+        line.contains("open.stl") && line.contains("closed"),
+        "{line}"
+    );
 }
 
 #[test]
 fn inward_wound_mesh() {
-    let inward: Vec<[[f64; 3]; 3]> = tetrahedron().into_iter().map(|[a, b, c]| [a, c, b]).collect();
-    let line = rejects("inward_mesh", &mesh_scene("inward.stl"), &[("inward.stl", &stl(&inward))], "bodies[0].mesh");
-    assert!(line.contains("inward.stl") && line.contains("inward"), "{line}");
+    let inward: Vec<[[f64; 3]; 3]> = tetrahedron()
+        .into_iter()
+        .map(|[a, b, c]| [a, c, b])
+        .collect();
+    let line = rejects(
+        "inward_mesh",
+        &mesh_scene("inward.stl"),
+        &[("inward.stl", &stl(&inward))],
+        "bodies[0].mesh",
+    );
+    assert!(
+        line.contains("inward.stl") && line.contains("inward"),
+        "{line}"
+    );
 }
 
 #[test]
 fn garbage_mesh_file() {
-    rejects("garbage_mesh", &mesh_scene("junk.obj"), &[("junk.obj", b"v 0 0 0\nf 1 2 3\n")], "bodies[0].mesh");
+    rejects(
+        "garbage_mesh",
+        &mesh_scene("junk.obj"),
+        &[("junk.obj", b"v 0 0 0\nf 1 2 3\n")],
+        "bodies[0].mesh",
+    );
 }
 
 #[test]
 fn missing_scene_file() {
     let dir = workdir("missing_scene");
-    let out = Command::new(env!("CARGO_BIN_EXE_sandsim")).arg("force").arg(dir.join("none.toml")).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("force")
+        .arg(dir.join("none.toml"))
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(stderr.lines().count(), 1);
@@ -199,8 +336,18 @@ fn a_good_mesh_loads() {
     let dir = workdir("good_mesh");
     std::fs::write(dir.join("tet.stl"), stl(&tetrahedron())).unwrap();
     std::fs::write(dir.join("world.toml"), mesh_scene("tet.stl")).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_sandsim")).arg("force").arg(dir.join("world.toml")).arg("--json").output().unwrap();
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("force")
+        .arg(dir.join("world.toml"))
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["bodies"][0]["facets"], 4);
 }
