@@ -13,6 +13,14 @@ fn main() -> ExitCode {
             eprintln!("sandsim: {message}");
             ExitCode::from(2)
         }
+        Err(Failure::Runtime(e))
+            if e
+                .downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) =>
+        {
+            // The reader went away (e.g. `| head`): not an error of ours.
+            ExitCode::SUCCESS
+        }
         Err(Failure::Runtime(e)) => {
             eprintln!("sandsim: {e:#}");
             ExitCode::from(1)
