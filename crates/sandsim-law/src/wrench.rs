@@ -352,14 +352,9 @@ fn normal_law(
         }
         if tri.iter().all(|t| t.z >= 0.0 && t.s > frame.tol) {
             // Wholly submerged and leading after all: the closed form.
-            let a = h.area[i];
-            let ju = Vector3::new(
-                h.jxx[i] * frame.u.x + h.jxy[i] * frame.u.y + h.jxz[i] * frame.u.z,
-                h.jxy[i] * frame.u.x + h.jyy[i] * frame.u.y + h.jyz[i] * frame.u.z,
-                h.jxz[i] * frame.u.x + h.jyz[i] * frame.u.y + h.jzz[i] * frame.u.z,
-            );
-            force -= n * (k * a * zc);
-            torque -= (c * (a * zc) - ju).cross(&n) * k;
+            let m = whole_facet_moments(facets, frame, i, &c, zc);
+            force -= n * (k * m.z);
+            torque -= m.zr.cross(&n) * k;
             exact_slow += 1;
             return;
         }
@@ -554,6 +549,31 @@ fn clip_region(tri: &[PVtx; 3], thr: f64, out: &mut [PVtx; 8]) -> usize {
     }
 }
 
+/// Depth moments of the whole facet `i` (centroid `c`, centroid depth `zc`):
+/// `A z_c` and `A z_c c - J u`, exact because the depth is linear over it.
+fn whole_facet_moments(
+    facets: &FacetMesh,
+    frame: &Frame,
+    i: usize,
+    c: &Vector3<f64>,
+    zc: f64,
+) -> DepthMoments {
+    let h = &facets.hot;
+    let u = &frame.u;
+    let a = h.area[i];
+    let ju = Vector3::new(
+        h.jxx[i] * u.x + h.jxy[i] * u.y + h.jxz[i] * u.z,
+        h.jxy[i] * u.x + h.jyy[i] * u.y + h.jyz[i] * u.z,
+        h.jxz[i] * u.x + h.jyz[i] * u.y + h.jzz[i] * u.z,
+    );
+    DepthMoments {
+        z: a * zc,
+        zr: c * (a * zc) - ju,
+        area: a,
+        ar: c * a,
+    }
+}
+
 /// Depth moments of the submerged part of a triangle of area `area` (m^2) cut by
 /// the free surface only: one corner below gives a small triangle; two below give
 /// the whole triangle minus the emerged tip (whose depth integrals are negative).
@@ -666,19 +686,7 @@ fn integrate_region<S: RegionSink>(
         }
         if zc - r >= 0.0 && sc - spread > thr {
             // Wholly submerged and leading: exact moments from the precomputed data.
-            let a = h.area[i];
-            let ju = Vector3::new(
-                h.jxx[i] * ux + h.jxy[i] * uy + h.jxz[i] * uz,
-                h.jxy[i] * ux + h.jyy[i] * uy + h.jyz[i] * uz,
-                h.jxz[i] * ux + h.jyz[i] * uy + h.jzz[i] * uz,
-            );
-            let m = DepthMoments {
-                z: a * zc,
-                zr: c * (a * zc) - ju,
-                area: a,
-                ar: c * a,
-            };
-            sink.add(&n, &m);
+            sink.add(&n, &whole_facet_moments(facets, frame, i, &c, zc));
             used += 1;
             continue;
         }

@@ -17,14 +17,13 @@ pub struct Series {
     pub color: usize,
 }
 
-/// Writes an x-y plot with linear or log axes to `path` (SVG).
+/// Writes an x-y plot with linear axes to `path` (SVG).
 pub fn xy_plot(
     path: &Path,
     title: &str,
     x_label: &str,
     y_label: &str,
     series: &[Series],
-    log: bool,
 ) -> Result<()> {
     let all = series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1, mut y0, mut y1) = (
@@ -34,7 +33,7 @@ pub fn xy_plot(
         f64::NEG_INFINITY,
     );
     for &(x, y) in all {
-        if x.is_finite() && y.is_finite() && (!log || (x > 0.0 && y > 0.0)) {
+        if x.is_finite() && y.is_finite() {
             x0 = x0.min(x);
             x1 = x1.max(x);
             y0 = y0.min(y);
@@ -56,47 +55,24 @@ pub fn xy_plot(
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(72);
-        if log {
-            let mut chart = builder
-                .build_cartesian_2d(
-                    (x0 * 0.8..x1 * 1.25).log_scale(),
-                    (y0 * 0.5..y1 * 2.0).log_scale(),
-                )
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc(x_label)
-                .y_desc(y_label)
-                .draw()
-                .map_err(|e| e.to_string())?;
-            draw_series(&mut chart, series)?;
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
-                .map_err(|e| e.to_string())?;
-        } else {
-            let pad = 0.04 * (y1 - y0);
-            let mut chart = builder
-                .build_cartesian_2d(x0.min(0.0)..x1 * 1.02, y0.min(0.0)..y1 + pad)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc(x_label)
-                .y_desc(y_label)
-                .draw()
-                .map_err(|e| e.to_string())?;
-            draw_series(&mut chart, series)?;
-            chart
-                .configure_series_labels()
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .position(SeriesLabelPosition::UpperLeft)
-                .draw()
-                .map_err(|e| e.to_string())?;
-        }
+        let pad = 0.04 * (y1 - y0);
+        let mut chart = builder
+            .build_cartesian_2d(x0.min(0.0)..x1 * 1.02, y0.min(0.0)..y1 + pad)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        draw_series(&mut chart, series)?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperLeft)
+            .draw()
+            .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
         Ok(())
     };

@@ -248,6 +248,18 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// A TOML error's message on one line, with its line and column.
+fn located(text: &str, e: &toml::de::Error) -> String {
+    let at = e
+        .span()
+        .map(|s| {
+            let (l, c) = line_col(text, s.start);
+            format!(" (line {l}, column {c})")
+        })
+        .unwrap_or_default();
+    format!("{}{at}", e.message().trim())
+}
+
 /// Parses and validates scene text; `path` names the file in errors and
 /// anchors relative mesh paths.
 pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
@@ -257,30 +269,15 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         message,
     };
     let de = toml::Deserializer::parse(text).map_err(|e| {
-        let at = e
-            .span()
-            .map(|s| {
-                let (l, c) = line_col(text, s.start);
-                format!(" (line {l}, column {c})")
-            })
-            .unwrap_or_default();
         fail(
             String::new(),
-            format!("malformed TOML: {}{at}", e.message().trim()),
+            format!("malformed TOML: {}", located(text, &e)),
         )
     })?;
     let raw: RawScene = serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();
         let field = if field == "." { String::new() } else { field };
-        let inner = e.into_inner();
-        let at = inner
-            .span()
-            .map(|s| {
-                let (l, c) = line_col(text, s.start);
-                format!(" (line {l}, column {c})")
-            })
-            .unwrap_or_default();
-        fail(field, format!("{}{at}", inner.message().trim()))
+        fail(field, located(text, &e.into_inner()))
     })?;
     if raw.robots.is_some() {
         return Err(fail(

@@ -261,7 +261,6 @@ fn plots(out: &Path, samples: &[(PaperIntruder, Vec<Sample>)], k: f64) -> Result
             xl,
             yl,
             &series,
-            false,
         )?;
         written.push(path);
     }
