@@ -30,7 +30,7 @@ fn probes_match_their_closed_forms() {
     let body = |name: &str| s.bodies.iter().find(|b| b.name == name).unwrap();
 
     // Cone: apex 3 cm deep, 30 degrees, edge 0.2 mm on a 2.89 cm base radius:
-    // inscribed 908-gon, area error (2 pi / 908)^2 / 6 = 8e-6.
+    // inscribed 907-gon, area error (2 pi / 908)^2 / 6 = 8e-6.
     let cone = eval(&s, body("cone"));
     let exact = analytic::cone_force(k, 30f64.to_radians(), 0.05, 0.03);
     assert!(

@@ -9,9 +9,33 @@
 //! `(J u) x n = sum_k u_k Q_k` with `Q_k = (J e_k) x n` precomputed, so the
 //! kernel forms `(J u) x n` with nine multiply-adds per facet.
 
+use std::sync::atomic::{AtomicU8, Ordering};
+
 use nalgebra::Vector3;
 
 use crate::facets::FacetMesh;
+
+/// The compiled variants of the lane loop.
+#[doc(hidden)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Kernel {
+    /// Chosen at run time from the CPU's features (the default).
+    Auto = 0,
+    /// Four lanes, no FMA: any CPU.
+    Baseline = 1,
+    /// Four lanes with FMA (x86-64 with AVX2 and FMA).
+    Avx2 = 2,
+}
+
+static KERNEL_OVERRIDE: AtomicU8 = AtomicU8::new(Kernel::Auto as u8);
+
+/// Forces a kernel variant for the whole process (tests compare the variants).
+/// Not part of the stable API.
+#[doc(hidden)]
+pub fn force_kernel(kernel: Kernel) {
+    KERNEL_OVERRIDE.store(kernel as u8, Ordering::Relaxed);
+}
 
 /// Sums produced by the lane loop (body frame, before the factor -K).
 #[derive(Default)]
@@ -46,7 +70,11 @@ pub(crate) fn normal_law_lanes(
 ) -> LaneSums {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f") {
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: the CPU supports the features the function is compiled for.
             return unsafe { lanes_avx512(facets, f, slow) };
         }
@@ -148,7 +176,7 @@ fn lanes<const L: usize, const FUSED: bool>(
                 let is_fast = full & lead;
                 lane_slow[j] = !(emerged | (full & (lead | trail)));
                 let one = if is_fast { 1.0 } else { 0.0 };
-                let wgt = one * area[j] * zc;
+                let wgt = if is_fast { area[j] * zc } else { 0.0 };
                 // (J u) x n = sum_k u_k Q_k
                 let cxn = madd::<FUSED>(ux, q[0][j], madd::<FUSED>(uy, q[3][j], uz * q[6][j]));
                 let cyn = madd::<FUSED>(ux, q[1][j], madd::<FUSED>(uy, q[4][j], uz * q[7][j]));
@@ -156,9 +184,14 @@ fn lanes<const L: usize, const FUSED: bool>(
                 fx[j] = madd::<FUSED>(wgt, nx[j], fx[j]);
                 fy[j] = madd::<FUSED>(wgt, ny[j], fy[j]);
                 fz[j] = madd::<FUSED>(wgt, nz[j], fz[j]);
-                tx[j] = madd::<FUSED>(wgt, mx[j], madd::<FUSED>(-one, cxn, tx[j]));
-                ty[j] = madd::<FUSED>(wgt, my[j], madd::<FUSED>(-one, cyn, ty[j]));
-                tz[j] = madd::<FUSED>(wgt, mz[j], madd::<FUSED>(-one, czn, tz[j]));
+                let (cxn, cyn, czn) = if is_fast {
+                    (cxn, cyn, czn)
+                } else {
+                    (0.0, 0.0, 0.0)
+                };
+                tx[j] = madd::<FUSED>(wgt, mx[j], tx[j] - cxn);
+                ty[j] = madd::<FUSED>(wgt, my[j], ty[j] - cyn);
+                tz[j] = madd::<FUSED>(wgt, mz[j], tz[j] - czn);
                 fast[j] += one;
                 sub[j] += if full { 1.0 } else { 0.0 };
             }

@@ -35,6 +35,8 @@ pub mod analytic;
 mod facets;
 pub mod impact;
 mod kernel;
+#[doc(hidden)]
+pub use kernel::{force_kernel, Kernel};
 mod medium;
 pub mod mesh;
 pub mod validation;
@@ -43,4 +45,6 @@ mod wrench;
 pub use facets::FacetMesh;
 pub use medium::{Effect, Effects, Law, Medium, MediumError, MediumParams};
 pub use mesh::{MeshError, MeshReport, TriMesh};
-pub use wrench::{evaluate, BodyState, EvalStats, Evaluation, Wrench, NEUTRAL_TOLERANCE};
+pub use wrench::{
+    evaluate, try_evaluate, BodyState, EvalStats, Evaluation, StateError, Wrench, NEUTRAL_TOLERANCE,
+};

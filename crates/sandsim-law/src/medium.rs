@@ -208,6 +208,9 @@ pub enum MediumError {
         /// Offending value.
         value: f64,
     },
+    /// Tangential friction is enabled without the quasi-static term whose pressure it scales.
+    #[error("medium.effects: \"tangential_friction\" is mu_w times the quasi-static pressure and needs \"quasi_static\"")]
+    FrictionWithoutPressure,
     /// U/Uc >= 1: the bed is fluidised and the law does not apply.
     #[error("medium.airflow (U/Uc) must be < 1 (at U >= Uc the bed is fluidised and the law does not apply), got {value}")]
     Fluidised {
@@ -261,6 +264,11 @@ impl MediumParams {
             return Err(MediumError::Fluidised {
                 value: self.airflow,
             });
+        }
+        if self.effects.contains(Effect::TangentialFriction)
+            && !self.effects.contains(Effect::QuasiStatic)
+        {
+            return Err(MediumError::FrictionWithoutPressure);
         }
         let k = self.alpha * self.friction * self.density * self.gravity * (1.0 - self.airflow);
         Ok(Medium {

@@ -160,12 +160,19 @@ pub fn sweep(
         .collect())
 }
 
-/// Largest |relative error| of a sweep.
+/// Largest |relative error| of a sweep; infinite if any sample is not finite
+/// (so that a NaN can never pass a tolerance).
 pub fn max_error(samples: &[Sample]) -> f64 {
     samples
         .iter()
         .map(|s| s.relative_error.abs())
-        .fold(0.0, f64::max)
+        .fold(0.0, |worst, e| {
+            if e.is_finite() {
+                worst.max(e)
+            } else {
+                f64::INFINITY
+            }
+        })
 }
 
 /// Observed convergence order of the largest relative error between facet

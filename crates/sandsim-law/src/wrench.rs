@@ -137,6 +137,9 @@ pub struct EvalStats {
     pub tangential_facets: usize,
     /// Whether the whole body was culled by its bounding box (wholly above the surface).
     pub culled: bool,
+    /// Whether [`evaluate`] refused a non-finite state or result and returned a
+    /// zero wrench (see [`try_evaluate`] for the reason).
+    pub rejected: bool,
 }
 
 /// A wrench and the counters of the evaluation that produced it.
@@ -154,14 +157,17 @@ struct Frame {
     u: Vector3<f64>,
     /// Depth below the free surface of the body origin, m.
     h0: f64,
-    /// Velocity of the body origin, body frame, m/s.
+    /// Velocity of the body origin, body frame, divided by `speed_scale` (m/s over the scale).
     v: Vector3<f64>,
-    /// Angular velocity, body frame, rad/s.
+    /// Angular velocity, body frame, divided by `speed_scale`.
     w: Vector3<f64>,
-    /// |w|, rad/s.
+    /// |w| (scaled).
     w_norm: f64,
-    /// Width of the neutral band of normal velocities, m/s.
+    /// Width of the neutral band of (scaled) normal velocities.
     tol: f64,
+    /// The power of two the twist was divided by, so that the rate-independent
+    /// classification neither underflows nor overflows; drag multiplies it back.
+    speed_scale: f64,
 }
 
 impl Frame {
@@ -176,7 +182,9 @@ impl Frame {
 /// Granular wrench on `facets` in `medium` for the body state `state`.
 ///
 /// The force is in N and the torque in N m about the body origin, both in the
-/// world frame. Effects the medium does not enable are not computed.
+/// world frame. Effects the medium does not enable are not computed. A
+/// non-finite state (or a result that would overflow) gives the zero wrench
+/// with [`EvalStats::rejected`] set: nothing non-finite ever comes out.
 ///
 /// ```
 /// use nalgebra::{Isometry3, Vector3};
@@ -191,7 +199,53 @@ impl Frame {
 /// assert!((f.z - expected).abs() < 1e-12 * expected);
 /// ```
 pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evaluation {
+    try_evaluate(medium, facets, state).unwrap_or_else(|_| Evaluation {
+        wrench: Wrench::zero(Point3::origin()),
+        stats: EvalStats {
+            facets: facets.len(),
+            rejected: true,
+            ..EvalStats::default()
+        },
+    })
+}
+
+/// A body state or result the kernel refuses: it never returns a non-finite wrench.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum StateError {
+    /// The pose has a NaN or infinite component.
+    #[error("the pose (position or orientation) is not finite")]
+    NonFinitePose,
+    /// The linear velocity has a NaN or infinite component.
+    #[error("the linear velocity is not finite")]
+    NonFiniteVelocity,
+    /// The angular velocity has a NaN or infinite component.
+    #[error("the angular velocity is not finite")]
+    NonFiniteAngularVelocity,
+    /// The inputs are finite but so large that the wrench overflows.
+    #[error(
+        "the granular wrench overflows (sizes, depths or speeds far outside any physical range)"
+    )]
+    NonFiniteWrench,
+}
+
+/// Like [`evaluate`], but reports a non-finite state or result as an error.
+/// [`evaluate`] returns a zero wrench with [`EvalStats::rejected`] set instead.
+pub fn try_evaluate(
+    medium: &Medium,
+    facets: &FacetMesh,
+    state: &BodyState,
+) -> Result<Evaluation, StateError> {
     let iso = &state.world_from_body;
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !finite(iso.translation.vector.as_slice()) || !finite(iso.rotation.coords.as_slice()) {
+        return Err(StateError::NonFinitePose);
+    }
+    if !finite(state.linear_velocity.as_slice()) {
+        return Err(StateError::NonFiniteVelocity);
+    }
+    if !finite(state.angular_velocity.as_slice()) {
+        return Err(StateError::NonFiniteAngularVelocity);
+    }
     let origin = Point3::from(iso.translation.vector);
     let mut stats = EvalStats {
         facets: facets.len(),
@@ -203,13 +257,22 @@ pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evalu
     // Cull: deepest point of the bounding box is above the surface.
     if h0 + facets.aabb_support(&-u) <= 0.0 {
         stats.culled = true;
-        return Evaluation {
+        return Ok(Evaluation {
             wrench: Wrench::zero(origin),
             stats,
-        };
+        });
     }
     let v = rot_inv * state.linear_velocity;
     let w = rot_inv * state.angular_velocity;
+    // The normal law depends on the direction of motion only: divide the twist
+    // by a power of two (exact) near its largest component.
+    let largest = v.amax().max(w.amax());
+    let speed_scale = if largest > 0.0 {
+        2f64.powi(largest.log2().floor().clamp(-1000.0, 1000.0) as i32)
+    } else {
+        1.0
+    };
+    let (v, w) = (v / speed_scale, w / speed_scale);
     let w_norm = w.norm();
     // Speed scale of the body, independent of the choice of body frame.
     let v_ref = (v + w.cross(&facets.center().coords)).norm() + w_norm * facets.center_radius();
@@ -220,6 +283,7 @@ pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evalu
         w,
         w_norm,
         tol: NEUTRAL_TOLERANCE * v_ref,
+        speed_scale,
     };
     let mut force = Vector3::zeros();
     let mut torque = Vector3::zeros();
@@ -298,20 +362,22 @@ pub fn evaluate(medium: &Medium, facets: &FacetMesh, state: &BodyState) -> Evalu
         stats.submerged_facets = count_submerged(facets, &frame);
     }
     if medium.has(Effect::InertialDrag) && medium.drag_density() > 0.0 {
-        let (f, t, used, clipped) = drag(facets, &frame, medium.drag_density());
+        let c_rho = medium.drag_density() * frame.speed_scale * frame.speed_scale;
+        let (f, t, used, clipped) = drag(facets, &frame, c_rho);
         force += f;
         torque += t;
         stats.drag_facets = used;
         stats.clipped_facets += clipped;
     }
-    Evaluation {
-        wrench: Wrench {
-            force: iso.rotation * force,
-            torque: iso.rotation * torque,
-            point: origin,
-        },
-        stats,
+    let wrench = Wrench {
+        force: iso.rotation * force,
+        torque: iso.rotation * torque,
+        point: origin,
+    };
+    if !wrench.is_finite() {
+        return Err(StateError::NonFiniteWrench);
     }
+    Ok(Evaluation { wrench, stats })
 }
 
 /// The normal law through the lane kernel. Returns (force, torque about the
@@ -498,7 +564,7 @@ fn clip(poly: &[PVtx], out: &mut [PVtx; 8], key: fn(&PVtx) -> f64, thr: f64) -> 
 /// (clipping only against the planes that cut it). Returns the vertex count.
 /// Corners of facet `i` with their depths and normal speeds.
 fn facet_triangle(facets: &FacetMesh, frame: &Frame, i: usize, n: &Vector3<f64>) -> [PVtx; 3] {
-    let translating = frame.w_norm == 0.0;
+    let translating = frame.w == Vector3::zeros();
     let s0 = n.dot(&frame.v);
     facets.corners[i].map(|q| PVtx {
         p: q.coords,

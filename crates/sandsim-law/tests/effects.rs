@@ -155,11 +155,17 @@ fn a_body_above_the_surface_is_culled() {
     assert!(e.stats.culled);
     assert_eq!(e.stats.submerged_facets, 0);
     assert_eq!(e.wrench.force, Vector3::zeros());
-    // Just touching: not culled, and the force is (almost) zero and finite.
+    // Just touching, lowest point 0.1 mm deep: not culled, and the force is the
+    // tiny cap force (the inscribed pole fan covers less than the true cap).
     let e = evaluate(
         &Medium::default(),
         &body,
         &descending(pose([0.0, 0.0, 0.0199], [0.0; 3]), 1.0),
     );
-    assert!(!e.stats.culled && e.wrench.is_finite());
+    let cap = analytic::sphere_force(Medium::default().pressure_gradient(), 0.02, 1e-4);
+    assert!(
+        !e.stats.culled && e.wrench.force.z > 0.0 && e.wrench.force.z < cap,
+        "{} vs {cap}",
+        e.wrench.force.z
+    );
 }

@@ -7,6 +7,7 @@ fn field_of(e: MediumError) -> &'static str {
         | MediumError::NotPositive { field, .. }
         | MediumError::Negative { field, .. } => field,
         MediumError::Fluidised { .. } => "airflow",
+        MediumError::FrictionWithoutPressure => "effects",
     }
 }
 
@@ -119,4 +120,16 @@ fn down_flow_and_near_fluidised_values_are_valid() {
         assert!((m.airflow_factor() - (1.0 - airflow)).abs() < 1e-15);
         assert!(m.pressure_gradient() > 0.0);
     }
+}
+
+#[test]
+fn friction_needs_the_quasi_static_pressure() {
+    use sandsim_law::{Effect, Effects};
+    let params = MediumParams {
+        effects: Effects::none().with(Effect::TangentialFriction),
+        ..MediumParams::default()
+    };
+    let err = params.validate().unwrap_err();
+    assert_eq!(err, MediumError::FrictionWithoutPressure);
+    assert!(err.to_string().contains("medium.effects"));
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use sandsim_law::{evaluate, BodyState};
+use sandsim_law::{try_evaluate, BodyState};
 use serde_json::json;
 
 use crate::scene::{self, SceneError};
@@ -113,13 +113,9 @@ fn force(world: &std::path::Path, json: bool) -> Result<(), Failure> {
             linear_velocity: body.velocity,
             angular_velocity: body.angular_velocity,
         };
-        let e = evaluate(&scene.medium, &facets, &state);
-        if !e.wrench.is_finite() {
-            return Err(Failure::Runtime(anyhow::anyhow!(
-                "non-finite wrench on body {:?}",
-                body.name
-            )));
-        }
+        let e = try_evaluate(&scene.medium, &facets, &state).map_err(|err| {
+            Failure::Input(format!("{}: {}: {err}", scene.file.display(), body.field()))
+        })?;
         out.push((body.name.clone(), e, facets.len()));
     }
     let mut stdout = std::io::stdout().lock();

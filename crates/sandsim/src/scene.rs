@@ -60,7 +60,7 @@ struct RawScene {
 struct RawSimulation {
     timestep: Option<f64>,
     duration: Option<f64>,
-    gravity: Option<[f64; 3]>,
+    gravity: Option<Vec<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -87,13 +87,13 @@ struct RawBody {
     radius: Option<f64>,
     height: Option<f64>,
     half_angle_deg: Option<f64>,
-    size: Option<[f64; 3]>,
+    size: Option<Vec<f64>>,
     mesh: Option<String>,
     mass: Option<f64>,
-    position: Option<[f64; 3]>,
-    orientation_rpy_deg: Option<[f64; 3]>,
-    velocity: Option<[f64; 3]>,
-    angular_velocity: Option<[f64; 3]>,
+    position: Option<Vec<f64>>,
+    orientation_rpy_deg: Option<Vec<f64>>,
+    velocity: Option<Vec<f64>>,
+    angular_velocity: Option<Vec<f64>>,
     motion: Option<String>,
     resolution: Option<f64>,
 }
@@ -190,6 +190,11 @@ pub struct Body {
 }
 
 impl Body {
+    /// The body's place in the scene file, e.g. `bodies[2]`, for error messages.
+    pub fn field(&self) -> String {
+        format!("bodies[{}]", self.index)
+    }
+
     /// Builds the body's facet mesh. Errors name the scene file, the field and the mesh file.
     pub fn facets(&self, scene_file: &Path) -> Result<FacetMesh, SceneError> {
         let at = |field: &str, message: String| SceneError {
@@ -333,15 +338,93 @@ fn positive(fail: Fail, field: &str, v: f64) -> Result<f64, SceneError> {
     if v > 0.0 {
         Ok(v)
     } else {
-        Err(fail(field.into(), format!("must be > 0, got {v}")))
+        Err(fail(field.into(), format!("must be > 0, got {}", num(v))))
     }
 }
 
-fn vec3(fail: Fail, field: &str, v: [f64; 3]) -> Result<Vector3<f64>, SceneError> {
+fn vec3(
+    fail: Fail,
+    field: &str,
+    v: Option<Vec<f64>>,
+    default: [f64; 3],
+) -> Result<Vector3<f64>, SceneError> {
+    let Some(v) = v else {
+        return Ok(Vector3::from(default));
+    };
+    if v.len() != 3 {
+        return Err(fail(
+            field.into(),
+            format!("must have exactly 3 components [x, y, z], got {}", v.len()),
+        ));
+    }
     for (i, x) in v.iter().enumerate() {
         finite(fail, &format!("{field}[{i}]"), *x)?;
     }
-    Ok(Vector3::from(v))
+    Ok(Vector3::new(v[0], v[1], v[2]))
+}
+
+/// A number for an error message: plain when readable, scientific otherwise.
+fn num(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e7).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// Largest accepted length (radius, height, size, resolution), m.
+pub const LENGTH_MAX: f64 = 1e3;
+/// Smallest accepted length of a body's dimension, m.
+pub const LENGTH_MIN: f64 = 1e-6;
+/// Largest accepted coordinate (positions, surface, floor), m.
+pub const COORDINATE_MAX: f64 = 1e4;
+/// Largest accepted speed component, m/s.
+pub const SPEED_MAX: f64 = 1e4;
+/// Largest accepted angular speed component, rad/s.
+pub const ANGULAR_SPEED_MAX: f64 = 1e5;
+
+fn at_most(fail: Fail, field: &str, v: f64, max: f64, what: &str) -> Result<f64, SceneError> {
+    if v.abs() > max {
+        Err(fail(
+            field.into(),
+            format!(
+                "{what} must be within {} in magnitude, got {}",
+                num(max),
+                num(v)
+            ),
+        ))
+    } else {
+        Ok(v)
+    }
+}
+
+fn length(fail: Fail, field: &str, v: f64) -> Result<f64, SceneError> {
+    positive(fail, field, v)?;
+    if !(LENGTH_MIN..=LENGTH_MAX).contains(&v) {
+        return Err(fail(
+            field.into(),
+            format!(
+                "must lie between {} and {} m, got {}",
+                num(LENGTH_MIN),
+                num(LENGTH_MAX),
+                num(v)
+            ),
+        ));
+    }
+    Ok(v)
+}
+
+fn bounded3(
+    fail: Fail,
+    field: &str,
+    v: Vector3<f64>,
+    max: f64,
+    what: &str,
+) -> Result<Vector3<f64>, SceneError> {
+    for i in 0..3 {
+        at_most(fail, &format!("{field}[{i}]"), v[i], max, what)?;
+    }
+    Ok(v)
 }
 
 fn simulation(raw: Option<RawSimulation>, fail: Fail) -> Result<Simulation, SceneError> {
@@ -352,11 +435,7 @@ fn simulation(raw: Option<RawSimulation>, fail: Fail) -> Result<Simulation, Scen
     });
     let timestep = positive(fail, "simulation.timestep", raw.timestep.unwrap_or(0.001))?;
     let duration = positive(fail, "simulation.duration", raw.duration.unwrap_or(1.0))?;
-    let gravity = vec3(
-        fail,
-        "simulation.gravity",
-        raw.gravity.unwrap_or([0.0, 0.0, -9.81]),
-    )?;
+    let gravity = vec3(fail, "simulation.gravity", raw.gravity, [0.0, 0.0, -9.81])?;
     if gravity.x != 0.0 || gravity.y != 0.0 || gravity.z >= 0.0 {
         return Err(fail(
             "simulation.gravity".into(),
@@ -436,6 +515,7 @@ fn medium(raw: Option<RawMedium>, g: f64, fail: Fail) -> Result<(Medium, Option<
             | sandsim_law::MediumError::NotPositive { field, .. }
             | sandsim_law::MediumError::Negative { field, .. } => field,
             sandsim_law::MediumError::Fluidised { .. } => "airflow",
+            sandsim_law::MediumError::FrictionWithoutPressure => "effects",
         };
         let text = e.to_string();
         let text = text
@@ -444,13 +524,24 @@ fn medium(raw: Option<RawMedium>, g: f64, fail: Fail) -> Result<(Medium, Option<
             .to_string();
         fail(format!("medium.{field}"), text)
     })?;
-    if let Some(l) = raw.saturation_depth {
-        positive(fail, "medium.saturation_depth", l)?;
+    if raw.saturation_depth.is_some() {
+        return Err(fail(
+            "medium.saturation_depth".into(),
+            "is used by the effect \"depth_saturation\", which this version of sandsim does not implement".into(),
+        ));
     }
+    at_most(
+        fail,
+        "medium.surface",
+        medium.surface(),
+        COORDINATE_MAX,
+        "a height (m)",
+    )?;
     let floor = match raw.floor {
         None => None,
         Some(f) => {
             finite(fail, "medium.floor", f)?;
+            at_most(fail, "medium.floor", f, COORDINATE_MAX, "a height (m)")?;
             if f >= medium.surface() {
                 return Err(fail(
                     "medium.floor".into(),
@@ -507,7 +598,7 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
                 format!("missing, required by shape {:?}", b.shape),
             )
         })?;
-        positive(fail, &at(name), v)
+        length(fail, &at(name), v)
     };
     let shape = match b.shape.as_str() {
         "sphere" => Shape::Sphere {
@@ -526,7 +617,7 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
                         "give either radius or half_angle_deg, not both".into(),
                     ))
                 }
-                (Some(r), None) => positive(fail, &at("radius"), r)?,
+                (Some(r), None) => length(fail, &at("radius"), r)?,
                 (None, Some(deg)) => {
                     let deg = positive(fail, &at("half_angle_deg"), deg)?;
                     if deg >= 90.0 {
@@ -535,7 +626,20 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
                             format!("must be < 90, got {deg}"),
                         ));
                     }
-                    height * deg.to_radians().tan()
+                    // The base radius this angle implies must itself be a sane length.
+                    let radius = height * deg.to_radians().tan();
+                    length(fail, &at("half_angle_deg"), radius).map_err(|_| {
+                        fail(
+                            at("half_angle_deg"),
+                            format!(
+                                "gives a base radius of {} m for height {} m, outside {} to {} m",
+                                num(radius),
+                                num(height),
+                                num(LENGTH_MIN),
+                                num(LENGTH_MAX)
+                            ),
+                        )
+                    })?
                 }
                 (None, None) => {
                     return Err(fail(
@@ -547,15 +651,17 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
             Shape::Cone { radius, height }
         }
         "box" => {
-            let size = b
-                .size
-                .ok_or_else(|| fail(at("size"), "missing, required by shape \"box\"".into()))?;
-            for (i, s) in size.iter().enumerate() {
-                positive(fail, &format!("{}[{i}]", at("size")), *s)?;
+            if b.size.is_none() {
+                return Err(fail(
+                    at("size"),
+                    "missing, required by shape \"box\"".into(),
+                ));
             }
-            Shape::Box {
-                size: Vector3::from(size),
+            let size = vec3(fail, &at("size"), b.size, [0.0; 3])?;
+            for i in 0..3 {
+                length(fail, &format!("{}[{i}]", at("size")), size[i])?;
             }
+            Shape::Box { size }
         }
         _ => {
             let mesh = b
@@ -571,17 +677,32 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
         }
     };
     let mass = b.mass.map(|m| positive(fail, &at("mass"), m)).transpose()?;
-    let position = vec3(fail, &at("position"), b.position.unwrap_or([0.0; 3]))?;
+    if let Some(m) = mass {
+        at_most(fail, &at("mass"), m, 1e6, "a mass (kg)")?;
+    }
+    let position = vec3(fail, &at("position"), b.position, [0.0; 3])?;
+    let position = bounded3(
+        fail,
+        &at("position"),
+        position,
+        COORDINATE_MAX,
+        "a coordinate (m)",
+    )?;
     let rpy = vec3(
         fail,
         &at("orientation_rpy_deg"),
-        b.orientation_rpy_deg.unwrap_or([0.0; 3]),
+        b.orientation_rpy_deg,
+        [0.0; 3],
     )?;
-    let velocity = vec3(fail, &at("velocity"), b.velocity.unwrap_or([0.0; 3]))?;
-    let angular_velocity = vec3(
+    let velocity = vec3(fail, &at("velocity"), b.velocity, [0.0; 3])?;
+    let velocity = bounded3(fail, &at("velocity"), velocity, SPEED_MAX, "a speed (m/s)")?;
+    let angular_velocity = vec3(fail, &at("angular_velocity"), b.angular_velocity, [0.0; 3])?;
+    let angular_velocity = bounded3(
         fail,
         &at("angular_velocity"),
-        b.angular_velocity.unwrap_or([0.0; 3]),
+        angular_velocity,
+        ANGULAR_SPEED_MAX,
+        "an angular speed (rad/s)",
     )?;
     let motion = match b.motion.as_deref() {
         None | Some("dynamic") => Motion::Dynamic,
@@ -601,7 +722,17 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
             ))
         }
         (Shape::Mesh { .. }, None) => (None, false),
-        (_, Some(r)) => (Some(positive(fail, &at("resolution"), r)?), false),
+        (_, Some(r)) => (
+            Some(length(fail, &at("resolution"), r).or_else(|e| {
+                // Finer than LENGTH_MIN is allowed; the mesh generator bounds the facet count.
+                if r > 0.0 && r.is_finite() && r < LENGTH_MIN {
+                    Ok(r)
+                } else {
+                    Err(e)
+                }
+            })?),
+            false,
+        ),
         // Flat faces are integrated exactly: a box needs no subdivision.
         (Shape::Box { size }, None) => (Some(size.max()), true),
         (s, None) => (s.size().map(|size| size * DEFAULT_EDGE_FRACTION), true),

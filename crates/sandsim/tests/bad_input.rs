@@ -351,3 +351,86 @@ fn a_good_mesh_loads() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["bodies"][0]["facets"], 4);
 }
+
+#[test]
+fn vector_with_extra_components() {
+    let line = rejects(
+        "long_velocity",
+        &SPHERE.replace("[0.0, 0.0, -0.1]", "[0.0, 0.0, -0.1, 5.0]"),
+        &[],
+        "bodies[0].velocity",
+    );
+    assert!(line.contains("3 components"), "{line}");
+    rejects(
+        "long_gravity",
+        &format!("[simulation]\ngravity = [0.0, 0.0, -9.81, 12.0]\n{SPHERE}"),
+        &[],
+        "simulation.gravity",
+    );
+    rejects(
+        "short_size",
+        "[[bodies]]\nname = \"b\"\nshape = \"box\"\nsize = [0.1, 0.1]\n",
+        &[],
+        "bodies[0].size",
+    );
+}
+
+#[test]
+fn values_far_outside_any_physical_range() {
+    rejects(
+        "huge_radius",
+        &SPHERE.replace("radius = 0.02", "radius = 1e100"),
+        &[],
+        "bodies[0].radius",
+    );
+    rejects(
+        "tiny_radius",
+        &SPHERE.replace("radius = 0.02", "radius = 1e-300"),
+        &[],
+        "bodies[0].radius",
+    );
+    rejects(
+        "far_position",
+        &format!("{SPHERE}position = [0.0, 0.0, -1e306]\n"),
+        &[],
+        "bodies[0].position[2]",
+    );
+    rejects(
+        "fast_velocity",
+        &SPHERE.replace("[0.0, 0.0, -0.1]", "[0.0, 0.0, -1e160]"),
+        &[],
+        "bodies[0].velocity[2]",
+    );
+    rejects(
+        "flat_cone",
+        "[[bodies]]\nname = \"c\"\nshape = \"cone\"\nheight = 0.05\nhalf_angle_deg = 89.99999999999\n",
+        &[],
+        "bodies[0].half_angle_deg",
+    );
+}
+
+#[test]
+fn friction_without_the_quasi_static_term() {
+    rejects(
+        "friction_alone",
+        &format!("[medium]\neffects = [\"tangential_friction\"]\n{SPHERE}"),
+        &[],
+        "medium.effects",
+    );
+}
+
+#[test]
+fn unimplemented_depth_saturation() {
+    rejects(
+        "saturation_effect",
+        &format!("[medium]\neffects = [\"quasi_static\", \"depth_saturation\"]\n{SPHERE}"),
+        &[],
+        "medium.effects[1]",
+    );
+    rejects(
+        "saturation_depth",
+        &format!("[medium]\nsaturation_depth = 0.1\n{SPHERE}"),
+        &[],
+        "medium.saturation_depth",
+    );
+}
