@@ -176,7 +176,8 @@ fn lanes<const L: usize, const FUSED: bool>(
                 let is_fast = full & lead;
                 lane_slow[j] = !(emerged | (full & (lead | trail)));
                 let one = if is_fast { 1.0 } else { 0.0 };
-                let wgt = if is_fast { area[j] * zc } else { 0.0 };
+                // The state was checked finite, so 0 * (finite) is an exact 0.
+                let wgt = one * area[j] * zc;
                 // (J u) x n = sum_k u_k Q_k
                 let cxn = madd::<FUSED>(ux, q[0][j], madd::<FUSED>(uy, q[3][j], uz * q[6][j]));
                 let cyn = madd::<FUSED>(ux, q[1][j], madd::<FUSED>(uy, q[4][j], uz * q[7][j]));

@@ -240,12 +240,6 @@ pub fn try_evaluate(
     if !finite(iso.translation.vector.as_slice()) || !finite(iso.rotation.coords.as_slice()) {
         return Err(StateError::NonFinitePose);
     }
-    if !finite(state.linear_velocity.as_slice()) {
-        return Err(StateError::NonFiniteVelocity);
-    }
-    if !finite(state.angular_velocity.as_slice()) {
-        return Err(StateError::NonFiniteAngularVelocity);
-    }
     let origin = Point3::from(iso.translation.vector);
     let mut stats = EvalStats {
         facets: facets.len(),
@@ -261,6 +255,12 @@ pub fn try_evaluate(
             wrench: Wrench::zero(origin),
             stats,
         });
+    }
+    if !finite(state.linear_velocity.as_slice()) {
+        return Err(StateError::NonFiniteVelocity);
+    }
+    if !finite(state.angular_velocity.as_slice()) {
+        return Err(StateError::NonFiniteAngularVelocity);
     }
     let v = rot_inv * state.linear_velocity;
     let w = rot_inv * state.angular_velocity;
