@@ -1,0 +1,444 @@
+//! # sandsim-rapier
+//!
+//! Granular resistive forces (the law of [`sandsim_law`]) for rapier3d 0.36
+//! bodies. Mark the colliders that touch the sand, then call
+//! [`GranularForces::apply`] once per step, before rapier's step:
+//!
+//! ```
+//! use rapier3d::prelude::*;
+//! use sandsim_rapier::GranularForces;
+//!
+//! let mut bodies = RigidBodySet::new();
+//! let mut colliders = ColliderSet::new();
+//! let body = bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, 0.0)));
+//! let foot = colliders.insert_with_parent(ColliderBuilder::ball(0.02).density(2000.0), body, &mut bodies);
+//!
+//! let mut sand = GranularForces::new(sandsim_law::Medium::default());
+//! sand.track(&colliders, foot, Some(0.002)).unwrap();
+//! let gravity = Vector::new(0.0, 0.0, -9.81); // z up
+//! let params = IntegrationParameters { dt: 1e-3, ..IntegrationParameters::default() };
+//! sand.apply(&mut bodies, &colliders, &params, gravity);
+//! // ... then step rapier with the same parameters and gravity.
+//! assert!(sand.collider_wrench(foot).is_some());
+//! ```
+//!
+//! ## Stability: a velocity-level clamp of the granular impulse
+//!
+//! The granular force is a one-sided, friction-like resistance: it can stop a
+//! body but never push it back out. Each step, for every dynamic body with
+//! tracked colliders, the plugin
+//!
+//! 1. predicts the velocity the body would have at the end of the step without
+//!    the granular force, `u_free = (v + g dt, omega)`;
+//! 2. evaluates the law with that twist (the law is rate-independent, so the
+//!    predicted direction of motion decides which facets lead: a body at rest
+//!    under gravity is resisted by its lower surface) at the pose predicted a
+//!    fraction `alpha = (N - 1)/(2N)` of the step ahead, `N` being rapier's
+//!    `num_solver_iterations`. Rapier integrates a constant force over `N`
+//!    substeps, which moves the body by `v dt + c a dt^2` with
+//!    `c = (N + 1)/(2N)`; evaluating the force at `x + (1 - c) v dt` makes the
+//!    step area-preserving for a spring-like force (the determinant of the
+//!    step's matrix is `1 + (omega dt)^2 (1 - c - alpha)`), so the penetration
+//!    depth is second-order accurate in `dt` instead of first (N = 1 is
+//!    symplectic Euler with `alpha = 0`);
+//! 3. if that wrench `W` could dissipate the whole kinetic energy of `u_free`
+//!    within the step (`-(u_free . W) dt >= u_free . M u_free`), the medium
+//!    *holds* the body: it applies the wrench that brings the twist exactly to
+//!    zero. A body whose load is below the yield force therefore stays at rest,
+//!    without jitter or drift, like static friction with a depth-dependent
+//!    limit; for a vertical load the test is exactly `m g <= F_yield`.
+//!    Otherwise it applies `W`, scaled by
+//!    `lambda = min(1, -(u_free . J) / (J . M^-1 J))` (`J = W dt`): the largest
+//!    fraction that does not carry the velocity past zero along `M^-1 J`.
+//!    Either way the kinetic energy after the step never exceeds that of
+//!    `u_free`: the medium is dissipative. (A single scaled impulse alone is
+//!    not enough: it removes one component of the twist, and a body could sink
+//!    while slowly rotating, the rotation paying for the sinking.)
+//!
+//! Inertial drag is part of `W`; the clamp keeps a large `b v^2 dt` from
+//! reversing the motion. Rapier keeps user forces between steps, so `apply`
+//! resets the forces of the bodies it drives: add your own forces after it.
+//!
+//! **Limits.** `u_free` knows gravity only: forces you add after `apply`,
+//! contacts and joint impulses are not in it. For a link of an articulated
+//! body (multibody), `M` is the link's own mass matrix, not the articulated
+//! one, so the clamp is conservative (it may stop a link a little early).
+//! Non-finite states or wrenches are never applied (the body gets no granular
+//! force that step, and [`GranularForces::rejected`] counts it).
+#![warn(missing_docs)]
+
+pub mod adapter;
+pub mod shapes;
+
+use std::collections::HashMap;
+
+use nalgebra::{Matrix3, Point3, Vector3};
+use rapier3d::prelude::{
+    ColliderHandle, ColliderSet, IntegrationParameters, RigidBodyHandle, RigidBodySet, Vector,
+};
+use sandsim_law::{try_evaluate, BodyState, EvalStats, FacetMesh, Medium, Wrench};
+
+use crate::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
+pub use crate::shapes::ShapeError;
+
+/// What can go wrong when a collider is tracked.
+#[derive(Debug, thiserror::Error)]
+pub enum PluginError {
+    /// The handle is not in the collider set.
+    #[error("collider {0:?} is not in the collider set")]
+    UnknownCollider(ColliderHandle),
+    /// The collider is not attached to a rigid body.
+    #[error("collider {0:?} has no parent rigid body")]
+    NoParent(ColliderHandle),
+    /// The facet edge length is not a positive finite number.
+    #[error("collider {collider:?}: facet edge length must be > 0 and finite, got {value}")]
+    BadResolution {
+        /// The collider.
+        collider: ColliderHandle,
+        /// The offending edge length, m.
+        value: f64,
+    },
+    /// Its shape cannot be turned into facets.
+    #[error("collider {collider:?}: {source}")]
+    Shape {
+        /// The collider.
+        collider: ColliderHandle,
+        /// Why.
+        source: ShapeError,
+    },
+}
+
+struct Tracked {
+    collider: ColliderHandle,
+    body: RigidBodyHandle,
+    facets: FacetMesh,
+    /// Applied wrench of the last step (world frame, torque about the collider origin).
+    last: Option<Wrench>,
+    stats: EvalStats,
+}
+
+/// Granular forces for a set of tracked colliders (see the crate doc).
+pub struct GranularForces {
+    medium: Medium,
+    tracked: Vec<Tracked>,
+    index: HashMap<ColliderHandle, usize>,
+    bodies: HashMap<RigidBodyHandle, Wrench>,
+    rejected: usize,
+}
+
+impl GranularForces {
+    /// A plugin for `medium` with no tracked collider.
+    pub fn new(medium: Medium) -> Self {
+        GranularForces {
+            medium,
+            tracked: Vec::new(),
+            index: HashMap::new(),
+            bodies: HashMap::new(),
+            rejected: 0,
+        }
+    }
+
+    /// The medium.
+    pub fn medium(&self) -> &Medium {
+        &self.medium
+    }
+
+    /// Tracks collider `handle`: builds its facet mesh once (curved parts at
+    /// facet edge length `edge_length` in m, default 1/50 of the shape's
+    /// bounding radius) and caches it.
+    pub fn track(
+        &mut self,
+        colliders: &ColliderSet,
+        handle: ColliderHandle,
+        edge_length: Option<f64>,
+    ) -> Result<(), PluginError> {
+        let collider = colliders
+            .get(handle)
+            .ok_or(PluginError::UnknownCollider(handle))?;
+        let body = collider.parent().ok_or(PluginError::NoParent(handle))?;
+        let edge = match edge_length {
+            Some(e) if e.is_finite() && e > 0.0 => e,
+            Some(e) => {
+                return Err(PluginError::BadResolution {
+                    collider: handle,
+                    value: e,
+                })
+            }
+            None => {
+                let radius = collider.shape().compute_local_bounding_sphere().radius as f64;
+                (radius / 50.0).max(1e-6)
+            }
+        };
+        let mesh =
+            shapes::shape_mesh(collider.shape(), edge).map_err(|source| PluginError::Shape {
+                collider: handle,
+                source,
+            })?;
+        let facets = FacetMesh::new(mesh).map_err(|e| PluginError::Shape {
+            collider: handle,
+            source: ShapeError::Mesh(e),
+        })?;
+        let entry = Tracked {
+            collider: handle,
+            body,
+            facets,
+            last: None,
+            stats: EvalStats::default(),
+        };
+        match self.index.get(&handle) {
+            Some(&i) => self.tracked[i] = entry,
+            None => {
+                self.index.insert(handle, self.tracked.len());
+                self.tracked.push(entry);
+            }
+        }
+        Ok(())
+    }
+
+    /// The facet mesh of a tracked collider (collider frame).
+    pub fn facets(&self, handle: ColliderHandle) -> Option<&FacetMesh> {
+        self.index.get(&handle).map(|&i| &self.tracked[i].facets)
+    }
+
+    /// The granular wrench applied to a tracked collider in the last step
+    /// (world frame, N and N m about the collider origin).
+    pub fn collider_wrench(&self, handle: ColliderHandle) -> Option<Wrench> {
+        self.index.get(&handle).and_then(|&i| self.tracked[i].last)
+    }
+
+    /// What the kernel did for a tracked collider in the last step.
+    pub fn collider_stats(&self, handle: ColliderHandle) -> Option<EvalStats> {
+        self.index.get(&handle).map(|&i| self.tracked[i].stats)
+    }
+
+    /// The total granular wrench applied to a body in the last step
+    /// (world frame, N and N m about its centre of mass).
+    pub fn body_wrench(&self, handle: RigidBodyHandle) -> Option<Wrench> {
+        self.bodies.get(&handle).copied()
+    }
+
+    /// How many times a body's granular force was withheld because a state or
+    /// result was not finite.
+    pub fn rejected(&self) -> usize {
+        self.rejected
+    }
+
+    /// Computes and applies the granular forces for the next rapier step with
+    /// `params` (its `dt` and `num_solver_iterations`) under `gravity` (m/s^2,
+    /// world frame; both must be those of the step). Call it before rapier's
+    /// step; it resets the user forces of the bodies it drives.
+    pub fn apply(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
+        params: &IntegrationParameters,
+        gravity: Vector,
+    ) {
+        let g = vector_from_rapier(gravity);
+        let dt = params.dt as f64;
+        let n = params.num_solver_iterations.max(1) as f64;
+        let ahead = (n - 1.0) / (2.0 * n) * dt;
+        self.bodies.clear();
+        // Group the tracked colliders by body (tracked order is stable).
+        let mut order: Vec<usize> = (0..self.tracked.len()).collect();
+        order.sort_by_key(|&i| self.tracked[i].body.into_raw_parts());
+        let mut start = 0;
+        while start < order.len() {
+            let body_handle = self.tracked[order[start]].body;
+            let mut end = start;
+            while end < order.len() && self.tracked[order[end]].body == body_handle {
+                end += 1;
+            }
+            let group: Vec<usize> = order[start..end].to_vec();
+            start = end;
+            let step = Step {
+                gravity: g,
+                dt,
+                ahead,
+            };
+            self.apply_body(bodies, colliders, body_handle, &group, &step);
+        }
+    }
+
+    fn apply_body(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
+        handle: RigidBodyHandle,
+        group: &[usize],
+        step: &Step,
+    ) {
+        let (g, dt, ahead) = (&step.gravity, step.dt, step.ahead);
+        let Some(body) = bodies.get_mut(handle) else {
+            return;
+        };
+        let dynamic = body.is_dynamic();
+        let world_from_body = isometry_from_rapier(body.position());
+        let com = Point3::from(vector_from_rapier(body.mass_properties().world_com));
+        let v = vector_from_rapier(body.linvel());
+        let w = vector_from_rapier(body.angvel());
+        // The velocity the body would have without the granular force.
+        let v_free = if dynamic { v + g * dt } else { v };
+        // The pose `ahead` seconds on (see the crate doc): rotate about the
+        // centre of mass, translate with it.
+        let predicted = nalgebra::Translation3::from(v * ahead)
+            * nalgebra::Isometry3::rotation_wrt_point(
+                nalgebra::UnitQuaternion::from_scaled_axis(w * ahead),
+                com,
+            );
+        let com_ahead = com + v * ahead;
+        let mut total = Wrench::zero(com_ahead);
+        let mut parts = Vec::with_capacity(group.len());
+        let mut ok = true;
+        for &i in group {
+            let t = &self.tracked[i];
+            let Some(collider) = colliders.get(t.collider) else {
+                continue;
+            };
+            let body_from_collider = collider
+                .position_wrt_parent()
+                .map(isometry_from_rapier)
+                .unwrap_or_else(nalgebra::Isometry3::identity);
+            let world_from_collider = predicted * world_from_body * body_from_collider;
+            let origin = Point3::from(world_from_collider.translation.vector);
+            let state = BodyState {
+                world_from_body: world_from_collider,
+                // rapier's linvel is that of the centre of mass.
+                linear_velocity: v_free + w.cross(&(origin - com_ahead)),
+                angular_velocity: w,
+            };
+            match try_evaluate(&self.medium, &t.facets, &state) {
+                Ok(e) => {
+                    total = total + e.wrench;
+                    parts.push((i, e.wrench, e.stats));
+                }
+                Err(_) => ok = false,
+            }
+        }
+        if !ok || !total.is_finite() {
+            self.rejected += 1;
+            if dynamic {
+                body.reset_forces(false);
+            }
+            return;
+        }
+        // Torque about the (current) centre of mass, where rapier applies it.
+        let total = total.about(com);
+        let (scale, applied) = if dynamic {
+            resist(body, &total, &v_free, &w, dt)
+        } else {
+            (1.0, total)
+        };
+        for (i, wrench, stats) in parts {
+            let applied = Wrench {
+                force: wrench.force * scale,
+                torque: wrench.torque * scale,
+                point: wrench.point,
+            };
+            self.tracked[i].last = Some(applied);
+            self.tracked[i].stats = stats;
+        }
+        if dynamic {
+            body.reset_forces(false);
+            if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
+                body.add_force(vector_to_rapier(&applied.force), true);
+                body.add_torque(vector_to_rapier(&applied.torque), true);
+            }
+        }
+        self.bodies.insert(handle, applied);
+    }
+}
+
+/// The wrench the medium exerts on a dynamic body this step, from the law's
+/// wrench `law` (torque about the centre of mass) and the free twist
+/// (`v_free`, `w`); returns it with the factor by which the law's wrench was
+/// scaled (for the per-collider read-back).
+///
+/// If the law's wrench can dissipate the whole kinetic energy of the free twist
+/// within the step (`-(v.F + w.T) dt >= v.M v + w.I w`), the medium holds the
+/// body: the wrench that brings the twist exactly to zero. Otherwise the law's
+/// wrench applies, scaled by `lambda = min(1, -(u.J)/(J.M^-1 J))` so that it
+/// cannot carry the velocity past zero along `M^-1 J`. Either way the kinetic
+/// energy after the step does not exceed that of the free twist.
+fn resist(
+    body: &rapier3d::prelude::RigidBody,
+    law: &Wrench,
+    v_free: &Vector3<f64>,
+    w: &Vector3<f64>,
+    dt: f64,
+) -> (f64, Wrench) {
+    let mass = body.mass() as f64;
+    let inv_inertia = inverse_inertia(body);
+    let zero = (0.0, Wrench::zero(law.point));
+    if mass <= 0.0 || dt <= 0.0 {
+        return zero;
+    }
+    let inertia = inv_inertia
+        .try_inverse()
+        .filter(|m| m.iter().all(|x| x.is_finite()));
+    let iw = inertia.map_or_else(Vector3::zeros, |i| i * w);
+    let needed = mass * v_free.norm_squared() + w.dot(&iw);
+    let available = -(v_free.dot(&law.force) + w.dot(&law.torque)) * dt;
+    if needed > 0.0 && available >= needed {
+        // Hold: cancel the free twist exactly.
+        let force = -v_free * (mass / dt);
+        let torque = -iw / dt;
+        let f2 = law.force.norm_squared();
+        let scale = if f2 > 0.0 {
+            (force.dot(&law.force) / f2).max(0.0)
+        } else {
+            0.0
+        };
+        return (
+            scale,
+            Wrench {
+                force,
+                torque,
+                point: law.point,
+            },
+        );
+    }
+    let j_lin = law.force * dt;
+    let j_ang = law.torque * dt;
+    let quad = j_lin.dot(&(j_lin / mass)) + j_ang.dot(&(inv_inertia * j_ang));
+    let work = -(v_free.dot(&j_lin) + w.dot(&j_ang));
+    if quad.is_nan() || quad <= 0.0 {
+        return zero;
+    }
+    let lambda = (work / quad).clamp(0.0, 1.0);
+    (
+        lambda,
+        Wrench {
+            force: law.force * lambda,
+            torque: law.torque * lambda,
+            point: law.point,
+        },
+    )
+}
+
+/// What `apply` knows of the coming step.
+struct Step {
+    /// Gravity, m/s^2, world frame.
+    gravity: Vector3<f64>,
+    /// Time step, s.
+    dt: f64,
+    /// How far ahead the pose is predicted, s.
+    ahead: f64,
+}
+
+/// World-frame inverse inertia tensor of a body (1/(kg m^2)).
+fn inverse_inertia(body: &rapier3d::prelude::RigidBody) -> Matrix3<f64> {
+    let i = body.mass_properties().effective_world_inv_inertia;
+    let c = |x: f32| x as f64;
+    Matrix3::new(
+        c(i.m11),
+        c(i.m12),
+        c(i.m13),
+        c(i.m12),
+        c(i.m22),
+        c(i.m23),
+        c(i.m13),
+        c(i.m23),
+        c(i.m33),
+    )
+}

@@ -1,0 +1,80 @@
+//! The wrench the plugin applies to a tilted, spinning body equals the law
+//! crate's evaluation at the same state, and rapier receives it as the body's
+//! user force and torque (about the centre of mass).
+use rapier3d::prelude::*;
+use sandsim_law::{evaluate, BodyState, Medium};
+use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
+use sandsim_rapier::GranularForces;
+
+#[test]
+fn applied_wrench_is_the_law_at_the_same_state() {
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    let dt = 1e-3f32;
+    world.integration_parameters.dt = dt;
+    // Fast enough that one step cannot stop it: the clamp leaves the impulse whole.
+    let (body, collider) = world.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(Vector::new(0.1, -0.2, 0.0))
+            .rotation(Vector::new(0.3, -0.2, 0.5))
+            .linvel(Vector::new(0.4, 0.1, -1.5))
+            .angvel(Vector::new(2.0, -1.0, 3.0)),
+        ColliderBuilder::cuboid(0.03, 0.02, 0.01)
+            .translation(Vector::new(0.01, 0.0, -0.005))
+            .mass(0.5),
+    );
+    let mut sand = GranularForces::new(Medium::default());
+    sand.track(&world.colliders, collider, None).unwrap();
+    sand.apply(
+        &mut world.bodies,
+        &world.colliders,
+        &world.integration_parameters,
+        world.gravity,
+    );
+
+    let rb = &world.bodies[body];
+    let co = &world.colliders[collider];
+    let com = vector_from_rapier(rb.mass_properties().world_com);
+    let w = vector_from_rapier(rb.angvel());
+    let v = vector_from_rapier(rb.linvel());
+    // The plugin evaluates at the pose (N - 1)/(2N) of a step ahead (N = 4 solver
+    // iterations by default), moving with the body's centre of mass ...
+    let n = world.integration_parameters.num_solver_iterations as f64;
+    let ahead = (n - 1.0) / (2.0 * n) * dt as f64;
+    let com_point = nalgebra::Point3::from(com);
+    let predicted = nalgebra::Translation3::from(v * ahead)
+        * nalgebra::Isometry3::rotation_wrt_point(
+            nalgebra::UnitQuaternion::from_scaled_axis(w * ahead),
+            com_point,
+        );
+    let world_from_collider = predicted
+        * isometry_from_rapier(rb.position())
+        * isometry_from_rapier(co.position_wrt_parent().unwrap());
+    let origin = world_from_collider.translation.vector;
+    // ... and at the velocity the body would have after the step without it.
+    let v_free = v + vector_from_rapier(world.gravity) * dt as f64;
+    let state = BodyState {
+        world_from_body: world_from_collider,
+        linear_velocity: v_free + w.cross(&(origin - com - v * ahead)),
+        angular_velocity: w,
+    };
+    let expected = evaluate(sand.medium(), sand.facets(collider).unwrap(), &state).wrench;
+    let applied = sand.collider_wrench(collider).unwrap();
+    assert!(expected.force.norm() > 1.0, "the body must be in the sand");
+    // Same f64 law at the same state; the poses are composed in another order: rounding only.
+    let scale = expected.force.norm();
+    assert!(
+        (applied.force - expected.force).norm() < 1e-12 * scale,
+        "{:?} vs {:?}",
+        applied.force,
+        expected.force
+    );
+    assert!((applied.torque - expected.torque).norm() < 1e-12 * scale * 0.05);
+    // Rapier holds it as f32, with the torque moved to the centre of mass.
+    let torque_com = expected.torque_about(&nalgebra::Point3::from(com));
+    let user_force = vector_from_rapier(rb.user_force());
+    let user_torque = vector_from_rapier(rb.user_torque());
+    // f32 storage: 1e-6 relative.
+    assert!((user_force - expected.force).norm() < 1e-6 * expected.force.norm());
+    assert!((user_torque - torque_com).norm() < 1e-6 * expected.force.norm() * 0.05);
+}
