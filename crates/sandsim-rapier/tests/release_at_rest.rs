@@ -1,39 +1,19 @@
 //! A flat cylinder released at the surface (h = 0) without drag sinks to
 //! d = 2 m g / k (the exact solution of m z'' = m g - k z from rest), stops,
 //! and then stays: |v| < 1e-6 m/s and drift < 1 um over 10 s of simulated time.
-use std::f32::consts::FRAC_PI_2;
+mod common;
 
-use rapier3d::prelude::*;
+use common::*;
 use sandsim_law::impact::LinearImpact;
-use sandsim_law::Medium;
-use sandsim_rapier::GranularForces;
-
-const RADIUS: f32 = 0.0127;
-const HALF_HEIGHT: f32 = 0.05;
-const MASS: f32 = 0.2;
-const G: f32 = 9.81;
 
 /// Returns (final depth of the bottom face, largest |v| and largest drift over
 /// the 10 s after it stopped).
 fn release(dt: f32) -> (f64, f64, f64) {
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::new(0.0, 0.0, -G);
-    world.integration_parameters.dt = dt;
-    // Bottom face at the surface z = 0; parry's cylinder axis is y, turned to z.
-    let (body, collider) = world.insert(
-        RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, HALF_HEIGHT)),
-        ColliderBuilder::cylinder(HALF_HEIGHT, RADIUS)
-            .rotation(Vector::new(FRAC_PI_2, 0.0, 0.0))
-            .mass(MASS),
-    );
-    let mut sand = GranularForces::new(Medium::default());
-    sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))
-        .unwrap();
-    let depth = |w: &PhysicsWorld| -(w.bodies[body].translation().z as f64 - HALF_HEIGHT as f64);
+    let (mut world, body, mut sand) = cylinder_world(0.0, dt);
     let mut stopped_at = None;
     let (mut max_speed, mut max_drift) = (0.0f64, 0.0f64);
     let steps = ((12.0 / dt) as usize).max(1);
-    for step in 0..steps {
+    for n in 0..steps {
         sand.apply(
             &mut world.bodies,
             &world.colliders,
@@ -43,10 +23,10 @@ fn release(dt: f32) -> (f64, f64, f64) {
         world.step();
         let v = world.bodies[body].linvel().length() as f64;
         match stopped_at {
-            None if step > 10 && v < 1e-6 => stopped_at = Some((step, depth(&world))),
-            Some((s, d)) if (step - s) as f32 * dt <= 10.0 => {
+            None if n > 10 && v < 1e-6 => stopped_at = Some((n, depth(&world, body))),
+            Some((s, d)) if (n - s) as f32 * dt <= 10.0 => {
                 max_speed = max_speed.max(v);
-                max_drift = max_drift.max((depth(&world) - d).abs());
+                max_drift = max_drift.max((depth(&world, body) - d).abs());
             }
             _ => {}
         }
@@ -57,7 +37,7 @@ fn release(dt: f32) -> (f64, f64, f64) {
 
 #[test]
 fn released_cylinder_sinks_to_twice_the_static_depth_and_rests() {
-    let k = Medium::default().pressure_gradient() * std::f64::consts::PI * (RADIUS as f64).powi(2);
+    let k = stiffness();
     let exact = LinearImpact::new(MASS as f64, G as f64, k, 0.0, 0.0)
         .unwrap()
         .depth()

@@ -1,40 +1,16 @@
 //! A body placed at rest where the yield force exceeds its weight does not
 //! move; one placed where it does not sinks and stops where energy balance
 //! says (m g (d - z0) = k (d^2 - z0^2)/2, so d = 2 m g / k - z0), then rests.
-use std::f32::consts::FRAC_PI_2;
+mod common;
 
-use rapier3d::prelude::*;
-use sandsim_law::Medium;
-use sandsim_rapier::GranularForces;
-
-const RADIUS: f32 = 0.0127;
-const HALF_HEIGHT: f32 = 0.05;
-const MASS: f32 = 0.2;
-const G: f32 = 9.81;
+use common::*;
 
 /// Places the cylinder's bottom face at `depth` below the surface, at rest, and
 /// runs 2 s at 1 ms. Returns the final depth.
 fn settle(depth: f32) -> f64 {
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::new(0.0, 0.0, -G);
-    world.integration_parameters.dt = 1e-3;
-    let (body, collider) = world.insert(
-        RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, HALF_HEIGHT - depth)),
-        ColliderBuilder::cylinder(HALF_HEIGHT, RADIUS)
-            .rotation(Vector::new(FRAC_PI_2, 0.0, 0.0))
-            .mass(MASS),
-    );
-    let mut sand = GranularForces::new(Medium::default());
-    sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))
-        .unwrap();
+    let (mut world, body, mut sand) = cylinder_world(depth, 1e-3);
     for _ in 0..2000 {
-        sand.apply(
-            &mut world.bodies,
-            &world.colliders,
-            &world.integration_parameters,
-            world.gravity,
-        );
-        world.step();
+        step(&mut world, &mut sand);
     }
     let rb = &world.bodies[body];
     assert!(
@@ -42,12 +18,12 @@ fn settle(depth: f32) -> f64 {
         "still moving: {:?}",
         rb.linvel()
     );
-    -(rb.translation().z as f64 - HALF_HEIGHT as f64)
+    common::depth(&world, body)
 }
 
 #[test]
 fn yield_above_the_load_holds_and_below_it_sinks_to_the_energy_balance() {
-    let k = Medium::default().pressure_gradient() * std::f64::consts::PI * (RADIUS as f64).powi(2);
+    let k = stiffness();
     let balance = MASS as f64 * G as f64 / k; // 19 mm: yield equals weight
                                               // Deeper than the balance: held exactly where it was placed (f32 positions).
     for depth in [0.025f32, 0.03, 0.06] {
