@@ -312,6 +312,16 @@ impl Medium {
         }
     }
 
+    /// The same medium with another set of effects (validated again: tangential
+    /// friction still needs the quasi-static term).
+    pub fn with_effects(&self, effects: Effects) -> Result<Medium, MediumError> {
+        MediumParams {
+            effects,
+            ..self.params.clone()
+        }
+        .validate()
+    }
+
     /// The validated parameters.
     pub fn params(&self) -> &MediumParams {
         &self.params

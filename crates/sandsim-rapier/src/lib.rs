@@ -55,7 +55,11 @@
 //!    not enough: it removes one component of the twist, and a body could sink
 //!    while slowly rotating, the rotation paying for the sinking.)
 //!
-//! Inertial drag is part of `W`; the clamp keeps a large `b v^2 dt` from
+//! Inertial drag is quadratic in the speed, so taking it at the end-of-step
+//! velocity would make the step first order: the plugin estimates the
+//! end-of-step twist with the drag at `u_free`, then evaluates the drag at the
+//! mid-step twist (three evaluations per collider when drag is on). It is part
+//! of `W`, so the hold rule and the clamp keep a large `b v^2 dt` from
 //! reversing the motion. Rapier keeps user forces between steps, so `apply`
 //! resets the forces of the bodies it drives: add your own forces after it.
 //!
@@ -76,7 +80,7 @@ use nalgebra::{Matrix3, Point3, Vector3};
 use rapier3d::prelude::{
     ColliderHandle, ColliderSet, IntegrationParameters, RigidBodyHandle, RigidBodySet, Vector,
 };
-use sandsim_law::{try_evaluate, BodyState, EvalStats, FacetMesh, Medium, Wrench};
+use sandsim_law::{try_evaluate, BodyState, Effect, Effects, EvalStats, FacetMesh, Medium, Wrench};
 
 use crate::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
 pub use crate::shapes::ShapeError;
@@ -120,6 +124,9 @@ struct Tracked {
 /// Granular forces for a set of tracked colliders (see the crate doc).
 pub struct GranularForces {
     medium: Medium,
+    /// The medium without inertial drag, and the drag alone, when drag is on:
+    /// the drag is evaluated at the mid-step velocity (see `apply_body`).
+    split: Option<(Medium, Medium)>,
     tracked: Vec<Tracked>,
     index: HashMap<ColliderHandle, usize>,
     bodies: HashMap<RigidBodyHandle, Wrench>,
@@ -129,8 +136,16 @@ pub struct GranularForces {
 impl GranularForces {
     /// A plugin for `medium` with no tracked collider.
     pub fn new(medium: Medium) -> Self {
+        let split = if medium.has(Effect::InertialDrag) && medium.drag_density() > 0.0 {
+            let without = medium.with_effects(medium.effects().without(Effect::InertialDrag));
+            let only = medium.with_effects(Effects::none().with(Effect::InertialDrag));
+            without.ok().zip(only.ok())
+        } else {
+            None
+        };
         GranularForces {
             medium,
+            split,
             tracked: Vec::new(),
             index: HashMap::new(),
             bodies: HashMap::new(),
@@ -287,34 +302,64 @@ impl GranularForces {
                 com,
             );
         let com_ahead = com + v * ahead;
-        let mut total = Wrench::zero(com_ahead);
-        let mut parts = Vec::with_capacity(group.len());
-        let mut ok = true;
-        for &i in group {
-            let t = &self.tracked[i];
-            let Some(collider) = colliders.get(t.collider) else {
-                continue;
-            };
-            let body_from_collider = collider
-                .position_wrt_parent()
-                .map(isometry_from_rapier)
-                .unwrap_or_else(nalgebra::Isometry3::identity);
-            let world_from_collider = predicted * world_from_body * body_from_collider;
-            let origin = Point3::from(world_from_collider.translation.vector);
-            let state = BodyState {
-                world_from_body: world_from_collider,
-                // rapier's linvel is that of the centre of mass.
-                linear_velocity: v_free + w.cross(&(origin - com_ahead)),
-                angular_velocity: w,
-            };
-            match try_evaluate(&self.medium, &t.facets, &state) {
-                Ok(e) => {
-                    total = total + e.wrench;
-                    parts.push((i, e.wrench, e.stats));
-                }
-                Err(_) => ok = false,
+        // The law on every tracked collider of the body for a twist (velocity of
+        // the centre of mass, angular velocity) at the predicted pose.
+        let evaluate_all = |medium: &Medium, v_com: &Vector3<f64>, w: &Vector3<f64>| {
+            let mut total = Wrench::zero(com_ahead);
+            let mut parts = Vec::with_capacity(group.len());
+            for &i in group {
+                let t = &self.tracked[i];
+                let Some(collider) = colliders.get(t.collider) else {
+                    continue;
+                };
+                let body_from_collider = collider
+                    .position_wrt_parent()
+                    .map(isometry_from_rapier)
+                    .unwrap_or_else(nalgebra::Isometry3::identity);
+                let world_from_collider = predicted * world_from_body * body_from_collider;
+                let origin = Point3::from(world_from_collider.translation.vector);
+                let state = BodyState {
+                    world_from_body: world_from_collider,
+                    // rapier's linvel is that of the centre of mass.
+                    linear_velocity: v_com + w.cross(&(origin - com_ahead)),
+                    angular_velocity: *w,
+                };
+                let e = try_evaluate(medium, &t.facets, &state).ok()?;
+                total = total + e.wrench;
+                parts.push((i, e.wrench, e.stats));
             }
-        }
+            Some((total, parts))
+        };
+        let evaluated = match (&self.split, dynamic) {
+            (Some((quasi, drag)), true) => (|| {
+                // Drag is quadratic in the speed: evaluated at the end-of-step
+                // velocity it would make the step first order. Estimate the end
+                // velocity with the drag at the free twist, then take the drag
+                // at the mid-step twist.
+                let (q, mut parts) = evaluate_all(quasi, &v_free, &w)?;
+                let (d0, _) = evaluate_all(drag, &v_free, &w)?;
+                let mass = body.mass() as f64;
+                if mass <= 0.0 {
+                    return None;
+                }
+                let mut v_end = v_free + (q.force + d0.force) * (dt / mass);
+                if v_end.dot(&v_free) < 0.0 {
+                    v_end = Vector3::zeros(); // the medium stops it within the step
+                }
+                let v_mid = (v + v_end) * 0.5;
+                let (d, drag_parts) = evaluate_all(drag, &v_mid, &w)?;
+                for (part, extra) in parts.iter_mut().zip(drag_parts) {
+                    part.1 = part.1 + extra.1;
+                    part.2.drag_facets = extra.2.drag_facets;
+                }
+                Some((q + d, parts))
+            })(),
+            _ => evaluate_all(&self.medium, &v_free, &w),
+        };
+        let (total, parts, ok) = match evaluated {
+            Some((total, parts)) => (total, parts, true),
+            None => (Wrench::zero(com_ahead), Vec::new(), false),
+        };
         if !ok || !total.is_finite() {
             self.rejected += 1;
             if dynamic {
