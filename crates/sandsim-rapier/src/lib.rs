@@ -57,8 +57,12 @@
 //!
 //! Inertial drag is quadratic in the speed, so taking it at the end-of-step
 //! velocity would make the step first order: the plugin estimates the
-//! end-of-step twist with the drag at `u_free`, then evaluates the drag at the
-//! mid-step twist (three evaluations per collider when drag is on). It is part
+//! end-of-step twist with the drag at `u_free` (its impulse divided by
+//! `1 + b |v| dt / m`, the exact factor for pure drag, so that a fast impact at
+//! coarse `dt` is estimated right), then evaluates the drag at the mid-step
+//! twist: the mean velocity's direction with the geometric mean of the start
+//! and end speeds, which is exact for pure drag (three evaluations per
+//! collider when drag is on). It is part
 //! of `W`, so the hold rule and the clamp keep a large `b v^2 dt` from
 //! reversing the motion. Rapier keeps user forces between steps, so `apply`
 //! resets the forces of the bodies it drives: add your own forces after it.
@@ -342,11 +346,27 @@ impl GranularForces {
                 if mass <= 0.0 {
                     return None;
                 }
-                let mut v_end = v_free + (q.force + d0.force) * (dt / mass);
+                // Over a step, v' = -(b/m) v^2 takes v to v / (1 + beta) with
+                // beta = b |v| dt / m: the drag impulse shrinks by 1/(1 + beta),
+                // which keeps the estimate right for a fast impact at coarse dt.
+                let speed = v_free.norm();
+                let beta = if speed > 0.0 {
+                    d0.force.norm() * dt / (mass * speed)
+                } else {
+                    0.0
+                };
+                let mut v_end = v_free + (q.force + d0.force / (1.0 + beta)) * (dt / mass);
                 if v_end.dot(&v_free) < 0.0 {
                     v_end = Vector3::zeros(); // the medium stops it within the step
                 }
-                let v_mid = (v + v_end) * 0.5;
+                // Mid-step twist: the direction of the mean velocity with the
+                // geometric mean speed, which makes the drag impulse exact for
+                // pure drag (b v v_end dt) and second order with the rest.
+                let mean = (v + v_end) * 0.5;
+                let v_mid = match mean.try_normalize(0.0) {
+                    Some(dir) => dir * (v.norm() * v_end.norm()).sqrt(),
+                    None => Vector3::zeros(),
+                };
                 let (d, drag_parts) = evaluate_all(drag, &v_mid, &w)?;
                 for (part, extra) in parts.iter_mut().zip(drag_parts) {
                     part.1 = part.1 + extra.1;
