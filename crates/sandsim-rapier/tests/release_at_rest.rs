@@ -14,13 +14,7 @@ fn release(dt: f32) -> (f64, f64, f64) {
     let (mut max_speed, mut max_drift) = (0.0f64, 0.0f64);
     let steps = ((12.0 / dt) as usize).max(1);
     for n in 0..steps {
-        sand.apply(
-            &mut world.bodies,
-            &world.colliders,
-            &world.integration_parameters,
-            world.gravity,
-        );
-        world.step();
+        step(&mut world, &mut sand);
         let v = world.bodies[body].linvel().length() as f64;
         match stopped_at {
             None if n > 10 && v < 1e-6 => stopped_at = Some((n, depth(&world, body))),
