@@ -64,8 +64,9 @@
 //! and end speeds, which is exact for pure drag (three evaluations per
 //! collider when drag is on). It is part
 //! of `W`, so the hold rule and the clamp keep a large `b v^2 dt` from
-//! reversing the motion. Rapier keeps user forces between steps, so `apply`
-//! resets the forces of the bodies it drives: add your own forces after it.
+//! reversing the motion. Rapier keeps user forces and torques between steps
+//! (and resets them separately), so `apply` resets both for the bodies it
+//! drives: add your own after it.
 //!
 //! **Limits.** `u_free` knows gravity only: forces you add after `apply`,
 //! contacts and joint impulses are not in it. For a link of an articulated
@@ -384,6 +385,7 @@ impl GranularForces {
             self.rejected += 1;
             if dynamic {
                 body.reset_forces(false);
+                body.reset_torques(false);
             }
             return;
         }
@@ -405,6 +407,7 @@ impl GranularForces {
         }
         if dynamic {
             body.reset_forces(false);
+            body.reset_torques(false);
             if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
                 body.add_force(vector_to_rapier(&applied.force), true);
                 body.add_torque(vector_to_rapier(&applied.torque), true);

@@ -78,3 +78,43 @@ fn applied_wrench_is_the_law_at_the_same_state() {
     assert!((user_force - expected.force).norm() < 1e-6 * expected.force.norm());
     assert!((user_torque - torque_com).norm() < 1e-6 * expected.force.norm() * 0.05);
 }
+
+#[test]
+fn user_forces_and_torques_do_not_accumulate_between_steps() {
+    // rapier keeps user forces and torques between steps and resets them
+    // separately: after two steps the body must hold only the last wrench.
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    world.integration_parameters.dt = 1e-3;
+    let (body, collider) = world.insert(
+        RigidBodyBuilder::dynamic()
+            .rotation(Vector::new(0.3, -0.2, 0.5))
+            .linvel(Vector::new(0.4, 0.1, -1.5))
+            .angvel(Vector::new(2.0, -1.0, 3.0)),
+        ColliderBuilder::cuboid(0.03, 0.02, 0.01).mass(0.5),
+    );
+    let mut sand = GranularForces::new(Medium::default());
+    sand.track(&world.colliders, collider, None).unwrap();
+    for _ in 0..2 {
+        sand.apply(
+            &mut world.bodies,
+            &world.colliders,
+            &world.integration_parameters,
+            world.gravity,
+        );
+        world.step();
+    }
+    sand.apply(
+        &mut world.bodies,
+        &world.colliders,
+        &world.integration_parameters,
+        world.gravity,
+    );
+    let applied = sand.body_wrench(body).unwrap();
+    let rb = &world.bodies[body];
+    let scale = applied.force.norm();
+    assert!(scale > 0.0);
+    // f32 storage: 1e-6 relative.
+    assert!((vector_from_rapier(rb.user_force()) - applied.force).norm() < 1e-6 * scale);
+    assert!((vector_from_rapier(rb.user_torque()) - applied.torque).norm() < 1e-6 * scale * 0.05);
+}
