@@ -134,6 +134,8 @@ pub struct GranularForces {
     split: Option<(Medium, Medium)>,
     tracked: Vec<Tracked>,
     index: HashMap<ColliderHandle, usize>,
+    /// Tracked colliders grouped by body (indices into `tracked`), rebuilt by `track`.
+    groups: Vec<(RigidBodyHandle, Vec<usize>)>,
     bodies: HashMap<RigidBodyHandle, Wrench>,
     rejected: usize,
 }
@@ -153,6 +155,7 @@ impl GranularForces {
             split,
             tracked: Vec::new(),
             index: HashMap::new(),
+            groups: Vec::new(),
             bodies: HashMap::new(),
             rejected: 0,
         }
@@ -212,6 +215,13 @@ impl GranularForces {
                 self.tracked.push(entry);
             }
         }
+        self.groups.clear();
+        for (i, t) in self.tracked.iter().enumerate() {
+            match self.groups.iter_mut().find(|(b, _)| *b == t.body) {
+                Some((_, g)) => g.push(i),
+                None => self.groups.push((t.body, vec![i])),
+            }
+        }
         Ok(())
     }
 
@@ -259,25 +269,17 @@ impl GranularForces {
         let n = params.num_solver_iterations.max(1) as f64;
         let ahead = (n - 1.0) / (2.0 * n) * dt;
         self.bodies.clear();
-        // Group the tracked colliders by body (tracked order is stable).
-        let mut order: Vec<usize> = (0..self.tracked.len()).collect();
-        order.sort_by_key(|&i| self.tracked[i].body.into_raw_parts());
-        let mut start = 0;
-        while start < order.len() {
-            let body_handle = self.tracked[order[start]].body;
-            let mut end = start;
-            while end < order.len() && self.tracked[order[end]].body == body_handle {
-                end += 1;
-            }
-            let group: Vec<usize> = order[start..end].to_vec();
-            start = end;
-            let step = Step {
-                gravity: g,
-                dt,
-                ahead,
-            };
-            self.apply_body(bodies, colliders, body_handle, &group, &step);
+        let step = Step {
+            gravity: g,
+            dt,
+            ahead,
+        };
+        // Grouped by body once, in `track`: no allocation here.
+        let groups = std::mem::take(&mut self.groups);
+        for (body_handle, group) in &groups {
+            self.apply_body(bodies, colliders, *body_handle, group, &step);
         }
+        self.groups = groups;
     }
 
     fn apply_body(

@@ -1,6 +1,8 @@
 //! The wrench the plugin applies to a tilted, spinning body equals the law
 //! crate's evaluation at the same state, and rapier receives it as the body's
 //! user force and torque (about the centre of mass).
+mod common;
+
 use rapier3d::prelude::*;
 use sandsim_law::{evaluate, BodyState, Medium};
 use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
@@ -96,13 +98,7 @@ fn user_forces_and_torques_do_not_accumulate_between_steps() {
     let mut sand = GranularForces::new(Medium::default());
     sand.track(&world.colliders, collider, None).unwrap();
     for _ in 0..2 {
-        sand.apply(
-            &mut world.bodies,
-            &world.colliders,
-            &world.integration_parameters,
-            world.gravity,
-        );
-        world.step();
+        common::step(&mut world, &mut sand);
     }
     sand.apply(
         &mut world.bodies,
