@@ -68,6 +68,28 @@
 //! (and resets them separately), so `apply` resets both for the bodies it
 //! drives: add your own after it.
 //!
+//! **Order in `dt`** (final depth of the paper's cylinder dropped into the
+//! bed, against the exact solution for its facet mesh, `tests/dt_order.rs`):
+//! without drag second order (observed 2.5 to 2.7; 1.0e-5 of the depth at
+//! 1 ms), with drag first order (observed 0.96 to 0.99; 4e-4 to 9e-4 at
+//! 1 ms, 5e-5 to 1.3e-4 at 0.125 ms). The drag estimate does not model
+//! rapier's half-substep velocity lag (below); correcting it linearly made
+//! the drag second order at moderate speed but 6 % wrong for a 100 m/s
+//! impact at 1 ms, so the robust first-order estimate stays.
+//!
+//! ## Initial velocities: half a substep behind
+//!
+//! Rapier integrates each of its `N` substeps `h = dt / N` by symplectic
+//! Euler (velocity first, then position with the new velocity). Its velocity
+//! therefore lives half a substep behind its position: a body given velocity
+//! `v0` follows the exact trajectory of initial velocity `v0 + a h / 2`. For a
+//! body released at rest this does not matter, but a body launched at `v0`
+//! into the sand carries an energy error `m v0 . a h / 2` that makes its final
+//! depth *first* order in `dt` (measured: 7.5e-4 of the depth at 1 ms for the
+//! paper's cylinder entering at 1 m/s). [`staggered_velocity`] gives the
+//! velocity to hand rapier instead; with it the final depth of a drop without
+//! drag is second order (`tests/dt_order.rs`).
+//!
 //! **Limits.** `u_free` knows gravity only: forces you add after `apply`,
 //! contacts and joint impulses are not in it. For a link of an articulated
 //! body (multibody), `M` is the link's own mass matrix, not the articulated
@@ -126,6 +148,57 @@ struct Tracked {
     stats: EvalStats,
 }
 
+/// Tracked colliders of one body (indices into `tracked`).
+struct Group {
+    body: RigidBodyHandle,
+    members: Vec<usize>,
+    /// The body's granular wrench of the last step (world frame, torque about
+    /// its centre of mass); `None` if the body is gone or the step was rejected.
+    last: Option<Wrench>,
+    /// Whether `apply` left a granular force on the body in the last step (to
+    /// be reset once the body leaves the sand).
+    forced: bool,
+}
+
+/// Cumulative counters of what [`GranularForces::apply`] did, since the
+/// plugin was created or [`GranularForces::reset_stats`] was called.
+///
+/// They show what a world costs: with the `quasi_static` effect alone,
+/// `drag_evaluations`, `drag_facets` and `tangential_facets` stay zero.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PluginStats {
+    /// Calls of [`GranularForces::apply`].
+    pub steps: u64,
+    /// Bodies for which the law was evaluated (summed over steps).
+    pub bodies_evaluated: u64,
+    /// Bodies skipped because every tracked collider's bounding sphere lay
+    /// wholly above the surface, even after this step's motion (summed over steps).
+    pub bodies_culled: u64,
+    /// Evaluations of the law (one per collider and evaluation).
+    pub law_evaluations: u64,
+    /// Evaluations of the inertial drag term (two per collider and step when
+    /// drag is on: at the free and at the mid-step velocity).
+    pub drag_evaluations: u64,
+    /// Facets that contributed to the quasi-static term.
+    pub quasi_static_facets: u64,
+    /// Facets that contributed to the inertial drag.
+    pub drag_facets: u64,
+    /// Facets that contributed to a tangential term (tangential law or friction).
+    pub tangential_facets: u64,
+    /// Facets clipped at the surface or at the leading line.
+    pub clipped_facets: u64,
+}
+
+impl PluginStats {
+    fn add(&mut self, stats: &EvalStats) {
+        self.law_evaluations += 1;
+        self.quasi_static_facets += stats.quasi_static_facets as u64;
+        self.drag_facets += stats.drag_facets as u64;
+        self.tangential_facets += stats.tangential_facets as u64;
+        self.clipped_facets += stats.clipped_facets as u64;
+    }
+}
+
 /// Granular forces for a set of tracked colliders (see the crate doc).
 pub struct GranularForces {
     medium: Medium,
@@ -134,10 +207,13 @@ pub struct GranularForces {
     split: Option<(Medium, Medium)>,
     tracked: Vec<Tracked>,
     index: HashMap<ColliderHandle, usize>,
-    /// Tracked colliders grouped by body (indices into `tracked`), rebuilt by `track`.
-    groups: Vec<(RigidBodyHandle, Vec<usize>)>,
-    bodies: HashMap<RigidBodyHandle, Wrench>,
+    /// Tracked colliders grouped by body, rebuilt by `track`.
+    groups: Vec<Group>,
+    /// Index of each body's group.
+    group_index: HashMap<RigidBodyHandle, usize>,
+    scratch: Scratch,
     rejected: usize,
+    stats: PluginStats,
 }
 
 impl GranularForces {
@@ -156,8 +232,10 @@ impl GranularForces {
             tracked: Vec::new(),
             index: HashMap::new(),
             groups: Vec::new(),
-            bodies: HashMap::new(),
+            group_index: HashMap::new(),
+            scratch: Scratch::default(),
             rejected: 0,
+            stats: PluginStats::default(),
         }
     }
 
@@ -166,9 +244,10 @@ impl GranularForces {
         &self.medium
     }
 
-    /// Tracks collider `handle`: builds its facet mesh once (curved parts at
-    /// facet edge length `edge_length` in m, default 1/50 of the shape's
-    /// bounding radius) and caches it.
+    /// Tracks collider `handle`: builds its facet mesh once from its shape
+    /// (curved parts at facet edge length `edge_length` in m, default 1/50 of
+    /// the shape's bounding radius) and caches it. Tracking a collider again
+    /// replaces its mesh.
     pub fn track(
         &mut self,
         colliders: &ColliderSet,
@@ -178,7 +257,6 @@ impl GranularForces {
         let collider = colliders
             .get(handle)
             .ok_or(PluginError::UnknownCollider(handle))?;
-        let body = collider.parent().ok_or(PluginError::NoParent(handle))?;
         let edge = match edge_length {
             Some(e) if e.is_finite() && e > 0.0 => e,
             Some(e) => {
@@ -197,6 +275,23 @@ impl GranularForces {
                 collider: handle,
                 source,
             })?;
+        self.track_mesh(colliders, handle, mesh)
+    }
+
+    /// Tracks collider `handle` with a surface mesh of your own, in the
+    /// collider's local frame (m): for example the mesh a robot description
+    /// gives, which the collision shape may only approximate. The mesh is
+    /// checked and cached as by [`GranularForces::track`].
+    pub fn track_mesh(
+        &mut self,
+        colliders: &ColliderSet,
+        handle: ColliderHandle,
+        mesh: sandsim_law::TriMesh,
+    ) -> Result<(), PluginError> {
+        let collider = colliders
+            .get(handle)
+            .ok_or(PluginError::UnknownCollider(handle))?;
+        let body = collider.parent().ok_or(PluginError::NoParent(handle))?;
         let facets = FacetMesh::new(mesh).map_err(|e| PluginError::Shape {
             collider: handle,
             source: ShapeError::Mesh(e),
@@ -215,13 +310,30 @@ impl GranularForces {
                 self.tracked.push(entry);
             }
         }
+        let forced: Vec<RigidBodyHandle> = self
+            .groups
+            .iter()
+            .filter(|g| g.forced)
+            .map(|g| g.body)
+            .collect();
         self.groups.clear();
         for (i, t) in self.tracked.iter().enumerate() {
-            match self.groups.iter_mut().find(|(b, _)| *b == t.body) {
-                Some((_, g)) => g.push(i),
-                None => self.groups.push((t.body, vec![i])),
+            match self.groups.iter_mut().find(|g| g.body == t.body) {
+                Some(g) => g.members.push(i),
+                None => self.groups.push(Group {
+                    body: t.body,
+                    members: vec![i],
+                    last: None,
+                    forced: forced.contains(&t.body),
+                }),
             }
         }
+        self.group_index = self
+            .groups
+            .iter()
+            .enumerate()
+            .map(|(i, g)| (g.body, i))
+            .collect();
         Ok(())
     }
 
@@ -244,7 +356,9 @@ impl GranularForces {
     /// The total granular wrench applied to a body in the last step
     /// (world frame, N and N m about its centre of mass).
     pub fn body_wrench(&self, handle: RigidBodyHandle) -> Option<Wrench> {
-        self.bodies.get(&handle).copied()
+        self.group_index
+            .get(&handle)
+            .and_then(|&i| self.groups[i].last)
     }
 
     /// How many times a body's granular force was withheld because a state or
@@ -253,10 +367,26 @@ impl GranularForces {
         self.rejected
     }
 
+    /// What `apply` did so far (cumulative counters).
+    pub fn stats(&self) -> PluginStats {
+        self.stats
+    }
+
+    /// Sets the counters of [`GranularForces::stats`] back to zero.
+    pub fn reset_stats(&mut self) {
+        self.stats = PluginStats::default();
+    }
+
     /// Computes and applies the granular forces for the next rapier step with
     /// `params` (its `dt` and `num_solver_iterations`) under `gravity` (m/s^2,
     /// world frame; both must be those of the step). Call it before rapier's
-    /// step; it resets the user forces of the bodies it drives.
+    /// step; it resets the user forces of the dynamic bodies it drives.
+    ///
+    /// Kinematic bodies are evaluated at their current pose and velocity (use
+    /// velocity-based kinematic bodies, whose `linvel` is the prescribed
+    /// velocity): their wrench is read back, not applied. Bodies whose tracked
+    /// colliders lie wholly above the surface, even after this step's motion,
+    /// are skipped (their wrench reads back as zero).
     pub fn apply(
         &mut self,
         bodies: &mut RigidBodySet,
@@ -268,39 +398,113 @@ impl GranularForces {
         let dt = params.dt as f64;
         let n = params.num_solver_iterations.max(1) as f64;
         let ahead = (n - 1.0) / (2.0 * n) * dt;
-        self.bodies.clear();
+        self.stats.steps += 1;
         let step = Step {
             gravity: g,
             dt,
             ahead,
         };
-        // Grouped by body once, in `track`: no allocation here.
-        let groups = std::mem::take(&mut self.groups);
-        for (body_handle, group) in &groups {
-            self.apply_body(bodies, colliders, *body_handle, group, &step);
+        // Grouped by body once, in `track`.
+        let mut groups = std::mem::take(&mut self.groups);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        for group in &mut groups {
+            self.apply_body(bodies, colliders, group, &step, &mut scratch);
         }
         self.groups = groups;
+        self.scratch = scratch;
+    }
+
+    /// Whether every tracked collider of a body lies wholly above the surface
+    /// at any pose up to `ahead` seconds on: then the law gives exactly zero
+    /// and nothing needs evaluating.
+    fn above_surface(
+        &self,
+        colliders: &ColliderSet,
+        members: &[usize],
+        world_from_body: &nalgebra::Isometry3<f64>,
+        motion: &Motion,
+    ) -> bool {
+        let Motion {
+            com,
+            speed,
+            spin,
+            ahead,
+        } = *motion;
+        let surface = self.medium.params().surface;
+        members.iter().all(|&i| {
+            let t = &self.tracked[i];
+            let Some(collider) = colliders.get(t.collider) else {
+                return true;
+            };
+            let body_from_collider = collider
+                .position_wrt_parent()
+                .map(isometry_from_rapier)
+                .unwrap_or_else(nalgebra::Isometry3::identity);
+            let center = world_from_body * (body_from_collider * t.facets.center());
+            let radius = t.facets.center_radius();
+            // How far any point of the collider can move before the predicted pose.
+            let travel = ahead * (speed + spin * ((center - com).norm() + radius));
+            let margin = 1e-9 * (1.0 + radius);
+            center.z - radius - travel - margin > surface
+        })
     }
 
     fn apply_body(
         &mut self,
         bodies: &mut RigidBodySet,
         colliders: &ColliderSet,
-        handle: RigidBodyHandle,
-        group: &[usize],
+        group: &mut Group,
         step: &Step,
+        scratch: &mut Scratch,
     ) {
-        let (g, dt, ahead) = (&step.gravity, step.dt, step.ahead);
-        let Some(body) = bodies.get_mut(handle) else {
+        let (g, dt) = (&step.gravity, step.dt);
+        let Some(body) = bodies.get_mut(group.body) else {
+            group.last = None;
             return;
         };
         let dynamic = body.is_dynamic();
+        // Kinematic bodies: the law at the current pose and velocity.
+        let ahead = if dynamic { step.ahead } else { 0.0 };
         let world_from_body = isometry_from_rapier(body.position());
         let com = Point3::from(vector_from_rapier(body.mass_properties().world_com));
         let v = vector_from_rapier(body.linvel());
         let w = vector_from_rapier(body.angvel());
         // The velocity the body would have without the granular force.
         let v_free = if dynamic { v + g * dt } else { v };
+        let speed = v.norm().max(v_free.norm());
+        let culled = speed.is_finite()
+            && w.norm().is_finite()
+            && self.above_surface(
+                colliders,
+                &group.members,
+                &world_from_body,
+                &Motion {
+                    com,
+                    speed,
+                    spin: w.norm(),
+                    ahead,
+                },
+            );
+        if culled {
+            self.stats.bodies_culled += 1;
+            for &i in &group.members {
+                let t = &mut self.tracked[i];
+                t.last = Some(Wrench::zero(com));
+                t.stats = EvalStats {
+                    facets: t.facets.len(),
+                    culled: true,
+                    ..EvalStats::default()
+                };
+            }
+            if dynamic && group.forced {
+                body.reset_forces(false);
+                body.reset_torques(false);
+                group.forced = false;
+            }
+            group.last = Some(Wrench::zero(com));
+            return;
+        }
+        self.stats.bodies_evaluated += 1;
         // The pose `ahead` seconds on (see the crate doc): rotate about the
         // centre of mass, translate with it.
         let predicted = nalgebra::Translation3::from(v * ahead)
@@ -309,13 +513,20 @@ impl GranularForces {
                 com,
             );
         let com_ahead = com + v * ahead;
+        let mut counted = PluginStats::default();
+        let tracked = &self.tracked;
         // The law on every tracked collider of the body for a twist (velocity of
-        // the centre of mass, angular velocity) at the predicted pose.
-        let evaluate_all = |medium: &Medium, v_com: &Vector3<f64>, w: &Vector3<f64>| {
+        // the centre of mass, angular velocity) at the predicted pose; the
+        // per-collider results go to `parts`.
+        let mut evaluate_all = |medium: &Medium,
+                                v_com: &Vector3<f64>,
+                                w: &Vector3<f64>,
+                                parts: &mut Vec<Part>|
+         -> Option<Wrench> {
+            parts.clear();
             let mut total = Wrench::zero(com_ahead);
-            let mut parts = Vec::with_capacity(group.len());
-            for &i in group {
-                let t = &self.tracked[i];
+            for &i in &group.members {
+                let t = &tracked[i];
                 let Some(collider) = colliders.get(t.collider) else {
                     continue;
                 };
@@ -332,19 +543,24 @@ impl GranularForces {
                     angular_velocity: *w,
                 };
                 let e = try_evaluate(medium, &t.facets, &state).ok()?;
+                counted.add(&e.stats);
+                if medium.has(Effect::InertialDrag) && medium.drag_density() > 0.0 {
+                    counted.drag_evaluations += 1;
+                }
                 total = total + e.wrench;
                 parts.push((i, e.wrench, e.stats));
             }
-            Some((total, parts))
+            Some(total)
         };
+        let Scratch { parts, extra } = scratch;
         let evaluated = match (&self.split, dynamic) {
             (Some((quasi, drag)), true) => (|| {
                 // Drag is quadratic in the speed: evaluated at the end-of-step
                 // velocity it would make the step first order. Estimate the end
                 // velocity with the drag at the free twist, then take the drag
                 // at the mid-step twist.
-                let (q, mut parts) = evaluate_all(quasi, &v_free, &w)?;
-                let (d0, _) = evaluate_all(drag, &v_free, &w)?;
+                let q = evaluate_all(quasi, &v_free, &w, parts)?;
+                let d0 = evaluate_all(drag, &v_free, &w, extra)?;
                 let mass = body.mass() as f64;
                 if mass <= 0.0 {
                     return None;
@@ -370,27 +586,35 @@ impl GranularForces {
                     Some(dir) => dir * (v.norm() * v_end.norm()).sqrt(),
                     None => Vector3::zeros(),
                 };
-                let (d, drag_parts) = evaluate_all(drag, &v_mid, &w)?;
-                for (part, extra) in parts.iter_mut().zip(drag_parts) {
-                    part.1 = part.1 + extra.1;
-                    part.2.drag_facets = extra.2.drag_facets;
+                let d = evaluate_all(drag, &v_mid, &w, extra)?;
+                for (part, more) in parts.iter_mut().zip(extra.iter()) {
+                    part.1 = part.1 + more.1;
+                    part.2.drag_facets = more.2.drag_facets;
+                    part.2.clipped_facets += more.2.clipped_facets;
                 }
-                Some((q + d, parts))
+                Some(q + d)
             })(),
-            _ => evaluate_all(&self.medium, &v_free, &w),
+            _ => evaluate_all(&self.medium, &v_free, &w, parts),
         };
-        let (total, parts, ok) = match evaluated {
-            Some((total, parts)) => (total, parts, true),
-            None => (Wrench::zero(com_ahead), Vec::new(), false),
-        };
-        if !ok || !total.is_finite() {
-            self.rejected += 1;
-            if dynamic {
-                body.reset_forces(false);
-                body.reset_torques(false);
+        self.stats.law_evaluations += counted.law_evaluations;
+        self.stats.drag_evaluations += counted.drag_evaluations;
+        self.stats.quasi_static_facets += counted.quasi_static_facets;
+        self.stats.drag_facets += counted.drag_facets;
+        self.stats.tangential_facets += counted.tangential_facets;
+        self.stats.clipped_facets += counted.clipped_facets;
+        let total = match evaluated {
+            Some(total) if total.is_finite() => total,
+            _ => {
+                self.rejected += 1;
+                if dynamic {
+                    body.reset_forces(false);
+                    body.reset_torques(false);
+                    group.forced = false;
+                }
+                group.last = None;
+                return;
             }
-            return;
-        }
+        };
         // Torque about the (current) centre of mass, where rapier applies it.
         let total = total.about(com);
         let (scale, applied) = if dynamic {
@@ -398,25 +622,63 @@ impl GranularForces {
         } else {
             (1.0, total)
         };
-        for (i, wrench, stats) in parts {
+        for (i, wrench, stats) in parts.iter() {
             let applied = Wrench {
                 force: wrench.force * scale,
                 torque: wrench.torque * scale,
                 point: wrench.point,
             };
-            self.tracked[i].last = Some(applied);
-            self.tracked[i].stats = stats;
+            self.tracked[*i].last = Some(applied);
+            self.tracked[*i].stats = *stats;
         }
         if dynamic {
             body.reset_forces(false);
             body.reset_torques(false);
+            group.forced = false;
             if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
                 body.add_force(vector_to_rapier(&applied.force), true);
                 body.add_torque(vector_to_rapier(&applied.torque), true);
+                group.forced = true;
             }
         }
-        self.bodies.insert(handle, applied);
+        group.last = Some(applied);
     }
+}
+
+/// The velocity to give rapier for a body that should start at `velocity`
+/// (m/s) under acceleration `acceleration` (m/s^2, usually gravity): rapier's
+/// velocity lags its position by half a substep (see the crate doc), so this
+/// is `velocity - acceleration h / 2` with `h = dt / num_solver_iterations`.
+///
+/// ```
+/// use rapier3d::prelude::*;
+/// let params = IntegrationParameters { dt: 1e-3, ..IntegrationParameters::default() };
+/// let v = sandsim_rapier::staggered_velocity(
+///     Vector::new(0.0, 0.0, -1.0),
+///     Vector::new(0.0, 0.0, -9.81),
+///     &params,
+/// );
+/// // 4 substeps of 0.25 ms: 9.81 * 0.125e-3 m/s less downward speed.
+/// assert!((v.z - (-1.0 + 9.81 * 0.125e-3)).abs() < 1e-7);
+/// ```
+pub fn staggered_velocity(
+    velocity: Vector,
+    acceleration: Vector,
+    params: &IntegrationParameters,
+) -> Vector {
+    let h = params.dt / params.num_solver_iterations.max(1) as f32;
+    velocity - acceleration * (h / 2.0)
+}
+
+/// One collider's share of an evaluation: index into `tracked`, its wrench
+/// (torque about the collider origin) and the kernel's counters.
+type Part = (usize, Wrench, EvalStats);
+
+/// Buffers reused by every step (no allocation per step once warm).
+#[derive(Default)]
+struct Scratch {
+    parts: Vec<Part>,
+    extra: Vec<Part>,
 }
 
 /// The wrench the medium exerts on a dynamic body this step, from the law's
@@ -484,6 +746,18 @@ fn resist(
             point: law.point,
         },
     )
+}
+
+/// How far a body can move before its predicted pose.
+struct Motion {
+    /// Centre of mass, world frame, m.
+    com: Point3<f64>,
+    /// Largest speed of the centre of mass over the step, m/s.
+    speed: f64,
+    /// Angular speed, rad/s.
+    spin: f64,
+    /// How far ahead the pose is predicted, s.
+    ahead: f64,
 }
 
 /// What `apply` knows of the coming step.

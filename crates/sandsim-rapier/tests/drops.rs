@@ -8,7 +8,7 @@ use common::*;
 use rapier3d::prelude::*;
 use sandsim_law::impact::{LinearImpact, SphereDrag, SphereImpact};
 use sandsim_law::{Effect, Effects, Medium, MediumParams};
-use sandsim_rapier::GranularForces;
+use sandsim_rapier::{staggered_velocity, GranularForces};
 
 fn medium(drag: f64) -> Medium {
     let effects = if drag > 0.0 {
@@ -26,7 +26,7 @@ fn medium(drag: f64) -> Medium {
 }
 
 /// Drops `collider` (on a body whose lowest point starts at the surface) with
-/// entry speed `v0`; returns the depth of the lowest point when it stops.
+/// entry speed `v0` (handed to rapier half a substep behind, see the crate doc); returns the depth of the lowest point when it stops.
 fn drop(collider: ColliderBuilder, lowest: f32, medium: Medium, v0: f32, dt: f32) -> f64 {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::new(0.0, 0.0, -G);
@@ -34,7 +34,11 @@ fn drop(collider: ColliderBuilder, lowest: f32, medium: Medium, v0: f32, dt: f32
     let (body, handle) = world.insert(
         RigidBodyBuilder::dynamic()
             .translation(Vector::new(0.0, 0.0, lowest))
-            .linvel(Vector::new(0.0, 0.0, -v0)),
+            .linvel(staggered_velocity(
+                Vector::new(0.0, 0.0, -v0),
+                Vector::new(0.0, 0.0, -G),
+                &world.integration_parameters,
+            )),
         collider,
     );
     let mut sand = GranularForces::new(medium);

@@ -6,7 +6,7 @@ use common::*;
 use rapier3d::prelude::*;
 use sandsim_law::impact::LinearImpact;
 use sandsim_law::{Effect, Effects, MediumParams};
-use sandsim_rapier::GranularForces;
+use sandsim_rapier::{staggered_velocity, GranularForces};
 
 #[test]
 fn fast_impact_with_drag_stops_without_reversal() {
@@ -30,7 +30,11 @@ fn fast_impact_with_drag_stops_without_reversal() {
     let (body, collider) = world.insert(
         RigidBodyBuilder::dynamic()
             .translation(Vector::new(0.0, 0.0, HALF_HEIGHT))
-            .linvel(Vector::new(0.0, 0.0, -v0)),
+            .linvel(staggered_velocity(
+                Vector::new(0.0, 0.0, -v0),
+                Vector::new(0.0, 0.0, -G),
+                &world.integration_parameters,
+            )),
         // A long rod, so that the flat face alone leads however deep it goes.
         ColliderBuilder::cylinder(HALF_HEIGHT, RADIUS)
             .rotation(Vector::new(std::f32::consts::FRAC_PI_2, 0.0, 0.0))
@@ -44,8 +48,10 @@ fn fast_impact_with_drag_stops_without_reversal() {
         step(&mut world, &mut sand);
         let v = world.bodies[body].linvel();
         assert!(v.is_finite());
-        assert!(v.z <= 0.0, "velocity reversed: {v:?}");
-        if v.length() < 1e-9 {
+        // No reversal: rapier stores the holding force in f32, which leaves a
+        // residual of a few ulps of the g dt it cancels (3.7e-9 m/s seen).
+        assert!(v.z <= 1e-6 * G * dt, "velocity reversed: {v:?}");
+        if v.length() < 1e-6 * G * dt {
             stopped = true;
             break;
         }

@@ -1,0 +1,142 @@
+//! The final depth of a drop converges in the time step at the order the crate
+//! documents (2 without drag, 1 with it), measured against the exact solution
+//! for the facet mesh itself (the polygon's true area), so that no
+//! tessellation error hides it.
+mod common;
+
+use common::*;
+use rapier3d::prelude::Vector;
+use sandsim_law::impact::LinearImpact;
+use sandsim_law::{Effect, Effects, Medium, MediumParams};
+use sandsim_rapier::{staggered_velocity, GranularForces};
+
+/// Area of the cylinder mesh's bottom face (facets facing -z), m^2.
+fn bottom_area(sand: &GranularForces, world: &rapier3d::prelude::PhysicsWorld) -> f64 {
+    let collider = world.colliders.iter().next().unwrap().0;
+    let facets = sand.facets(collider).unwrap();
+    // The collider frame has parry's y axis: the bottom face faces -y there.
+    (0..facets.len())
+        .filter(|&i| facets.normal(i).y < -1.0 + 1e-12)
+        .map(|i| {
+            let [a, b, c] = facets.facet(i);
+            (b - a).cross(&(c - a)).norm() / 2.0
+        })
+        .sum()
+}
+
+/// Final depth of the shared cylinder dropped from `h` at `dt` into `medium`,
+/// and the exact depth for its mesh.
+fn drop(medium: &Medium, h: f64, dt: f32, staggered: bool) -> (f64, f64) {
+    // Bottom face at the surface, entering at v0 = sqrt(2 g h); `staggered`
+    // hands rapier the velocity half a substep behind (see the crate doc).
+    let (mut world, body, _) = cylinder_world(0.0, dt);
+    let v0 = (2.0 * G as f64 * h).sqrt();
+    let start = Vector::new(0.0, 0.0, -v0 as f32);
+    let start = if staggered {
+        staggered_velocity(start, world.gravity, &world.integration_parameters)
+    } else {
+        start
+    };
+    world.bodies[body].set_linvel(start, true);
+    let mut sand = GranularForces::new(medium.clone());
+    let collider = world.colliders.iter().next().unwrap().0;
+    sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))
+        .unwrap();
+    let area = bottom_area(&sand, &world);
+    let exact = LinearImpact::new(
+        MASS as f64,
+        G as f64,
+        medium.pressure_gradient() * area,
+        medium.drag_density() * area,
+        v0,
+    )
+    .unwrap()
+    .depth()
+    .unwrap();
+    for _ in 0..((2.0 / dt) as usize) {
+        step(&mut world, &mut sand);
+        if world.bodies[body].linvel().length() < 1e-9 {
+            break;
+        }
+    }
+    (depth(&world, body), exact)
+}
+
+/// Least-squares slope of log(error) against log(dt).
+fn order(points: &[(f64, f64)]) -> f64 {
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x.ln(), b + y.ln()));
+    let (mx, my) = (sx / n, sy / n);
+    let (num, den) = points.iter().fold((0.0, 0.0), |(a, b), (x, y)| {
+        (a + (x.ln() - mx) * (y.ln() - my), b + (x.ln() - mx).powi(2))
+    });
+    num / den
+}
+
+fn medium(drag: f64) -> Medium {
+    let effects = if drag > 0.0 {
+        Effects::quasi_static().with(Effect::InertialDrag)
+    } else {
+        Effects::quasi_static()
+    };
+    MediumParams {
+        drag,
+        effects,
+        ..MediumParams::default()
+    }
+    .validate()
+    .unwrap()
+}
+
+/// Errors of the final depth at each `dt`, printed, and their observed order.
+fn convergence(medium: &Medium, h: f64, staggered: bool, dts: &[f32]) -> (Vec<f64>, f64) {
+    let mut points = Vec::new();
+    for &dt in dts {
+        let (d, exact) = drop(medium, h, dt, staggered);
+        let err = (d / exact - 1.0).abs();
+        eprintln!(
+            "C = {}, h = {h} m, staggered {staggered}, dt = {dt:.2e} s: depth {d:.7} m, exact {exact:.7} m, error {err:.2e}",
+            medium.params().drag
+        );
+        points.push((dt as f64, err));
+    }
+    let p = order(&points);
+    if points.len() > 1 {
+        eprintln!("  observed order {p:.2}");
+    }
+    (points.iter().map(|p| p.1).collect(), p)
+}
+
+#[test]
+fn without_drag_the_final_depth_is_second_order_in_dt() {
+    let m = medium(0.0);
+    for h in [0.05, 0.2] {
+        let (staggered, p) = convergence(&m, h, true, &[8e-3, 4e-3, 2e-3, 1e-3]);
+        // A clean O(dt^2) error has slope 2; the stopping step scatters single
+        // points (by up to a factor 2), hence 1.7.
+        assert!(p > 1.7, "h={h}: order {p}");
+        // Handing rapier the velocity as given (not half a substep behind)
+        // costs the first-order error the crate doc predicts,
+        // m v0 g h/2 / (k d - m g): 7.5e-4 of the depth at 1 ms for h = 5 cm.
+        let (plain, _) = convergence(&m, h, false, &[1e-3]);
+        assert!(
+            plain[0] > 10.0 * staggered[3],
+            "h={h}: {plain:?} vs {staggered:?}"
+        );
+    }
+}
+
+#[test]
+fn with_drag_the_final_depth_converges_at_first_order() {
+    // The drag is taken at an estimated mid-step velocity that does not model
+    // rapier's half-substep lag (a correction for it broke the 100 m/s impact,
+    // where b v^2 dt / (m v) = 0.75): first order, documented in the crate.
+    let m = medium(2.0);
+    for h in [0.05, 0.2] {
+        let (_, p) = convergence(&m, h, true, &[1e-3, 5e-4, 2.5e-4, 1.25e-4]);
+        // First order has slope 1; the scatter of the stopping step, hence 0.8.
+        assert!(p > 0.8, "h={h}: order {p}");
+    }
+}
