@@ -9,7 +9,7 @@ use sandsim_law::{try_evaluate, BodyState};
 use serde_json::json;
 
 use crate::scene::{self, SceneError};
-use crate::validate;
+use crate::{run, validate};
 
 /// Granular ground for robot simulation: the resistive force of Brzinski,
 /// Mayor & Durian (PRL 2013) on triangulated bodies. SI units, z up.
@@ -22,6 +22,18 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Simulate a world in rapier3d: summary, CSV trajectories and SVG plots.
+    Run {
+        /// Scene file (TOML).
+        world: PathBuf,
+        /// Folder for summary.json, <body>.csv, depth.svg and force_<body>.svg
+        /// (default: out/<world file stem>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the JSON summary instead of the text one.
+        #[arg(long)]
+        json: bool,
+    },
     /// The granular wrench on every body of a world at its initial state (no stepping).
     Force {
         /// Scene file (TOML).
@@ -73,11 +85,65 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
     match cli.command {
         Some(Command::Force { world, json }) => force(&world, json).map(|()| true),
         Some(Command::Validate { out, json }) => run_validate(&out, json),
+        Some(Command::Run { world, out, json }) => {
+            let scene = scene::load(&world)?;
+            let out = out.unwrap_or_else(|| default_out(&world));
+            run_world(&scene, &world.display().to_string(), &out, json).map(|()| true)
+        }
         None => {
-            // Until the rapier plugin lands, the default job is the validation.
-            run_validate(&PathBuf::from("out/validate"), false)
+            // The built-in default world: the paper's impact drops.
+            let path = PathBuf::from("worlds/drop.toml (built in)");
+            let scene = scene::parse(DEFAULT_WORLD, &path)?;
+            run_world(
+                &scene,
+                "built-in drop world (worlds/drop.toml)",
+                &PathBuf::from("out/drop"),
+                false,
+            )
+            .map(|()| true)
         }
     }
+}
+
+/// The world bare `sandsim` runs.
+pub const DEFAULT_WORLD: &str = include_str!("../../../worlds/drop.toml");
+
+/// `out/<stem of the world file>`.
+fn default_out(world: &std::path::Path) -> PathBuf {
+    let stem = world
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "run".into());
+    PathBuf::from("out").join(stem)
+}
+
+fn run_world(
+    scene: &scene::Scene,
+    label: &str,
+    out: &std::path::Path,
+    json: bool,
+) -> Result<(), Failure> {
+    let result = run::simulate(scene, true)?;
+    let written = run::write_outputs(&result, &scene.medium, out)?;
+    let mut stdout = std::io::stdout().lock();
+    if json {
+        writeln!(
+            stdout,
+            "{}",
+            serde_json::to_string_pretty(&result.summary()).context("json")?
+        )?;
+    } else {
+        write!(stdout, "{}", run::summary_text(&result, label))?;
+        writeln!(
+            stdout,
+            "summary, trajectories and plots written to {}/",
+            out.display()
+        )?;
+        for f in &written {
+            writeln!(stdout, "  {}", f.display())?;
+        }
+    }
+    Ok(())
 }
 
 fn run_validate(out: &std::path::Path, json: bool) -> Result<bool, Failure> {

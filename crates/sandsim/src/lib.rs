@@ -1,7 +1,7 @@
 //! # sandsim
 //!
 //! The `sandsim` command line program: scene files (`worlds/*.toml`),
-//! `sandsim force`, `sandsim validate`. The physics lives in
+//! `sandsim run`, `sandsim force`, `sandsim validate`, `sandsim figure`. The physics lives in
 //! [`sandsim_law`]; this crate reads scenes, runs commands and writes plots.
 //!
 //! ```
@@ -29,5 +29,6 @@
 
 pub mod cli;
 pub mod plot;
+pub mod run;
 pub mod scene;
 pub mod validate;

@@ -197,11 +197,23 @@ impl Body {
 
     /// Builds the body's facet mesh. Errors name the scene file, the field and the mesh file.
     pub fn facets(&self, scene_file: &Path) -> Result<FacetMesh, SceneError> {
-        let at = |field: &str, message: String| SceneError {
-            file: scene_file.to_path_buf(),
-            field: format!("bodies[{}].{field}", self.index),
-            message,
+        let mesh = self.mesh(scene_file)?;
+        let field = match self.shape {
+            Shape::Mesh { .. } => "mesh",
+            _ => "shape",
         };
+        FacetMesh::new(mesh).map_err(|e| {
+            let message = match &self.shape {
+                Shape::Mesh { path } => format!("{}: {e}", path.display()),
+                _ => e.to_string(),
+            };
+            self.error(scene_file, field, message)
+        })
+    }
+
+    /// The body's closed triangle mesh in its body frame (m): generated for
+    /// a primitive at its resolution, read from the file for a mesh.
+    pub fn mesh(&self, scene_file: &Path) -> Result<TriMesh, SceneError> {
         let edge = self.resolution.unwrap_or(f64::INFINITY);
         let generated = match &self.shape {
             Shape::Sphere { radius } => TriMesh::sphere(*radius, edge),
@@ -209,14 +221,21 @@ impl Body {
             Shape::Cone { radius, height } => TriMesh::cone(*radius, *height, edge),
             Shape::Box { size } => TriMesh::cuboid(*size, edge),
             Shape::Mesh { path } => {
-                let mesh = TriMesh::load(path)
-                    .map_err(|e| at("mesh", format!("{}: {e}", path.display())))?;
-                return FacetMesh::new(mesh)
-                    .map_err(|e| at("mesh", format!("{}: {e}", path.display())));
+                return TriMesh::load(path).map_err(|e| {
+                    self.error(scene_file, "mesh", format!("{}: {e}", path.display()))
+                })
             }
         };
-        let mesh = generated.map_err(|e| at("resolution", e.to_string()))?;
-        FacetMesh::new(mesh).map_err(|e| at("shape", e.to_string()))
+        generated.map_err(|e| self.error(scene_file, "resolution", e.to_string()))
+    }
+
+    /// An error about `field` of this body.
+    pub fn error(&self, scene_file: &Path, field: &str, message: String) -> SceneError {
+        SceneError {
+            file: scene_file.to_path_buf(),
+            field: format!("bodies[{}].{field}", self.index),
+            message,
+        }
     }
 }
 

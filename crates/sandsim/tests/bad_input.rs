@@ -434,3 +434,26 @@ fn unimplemented_depth_saturation() {
         "medium.saturation_depth",
     );
 }
+
+#[test]
+fn run_needs_the_mass_of_a_dynamic_body() {
+    // `sandsim run` checks every body before stepping: nothing is written.
+    let dir = workdir("run_without_mass");
+    let world = dir.join("world.toml");
+    std::fs::write(&world, SPHERE).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(&world)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("world.toml") && stderr.contains("bodies[0].mass"),
+        "{stderr}"
+    );
+    assert!(!dir.join("out").exists(), "outputs were written");
+}

@@ -1,0 +1,658 @@
+//! `sandsim run`: a scene stepped in rapier3d with the granular forces of
+//! [`sandsim_rapier`], its summary (DESIGN.md §4), CSV trajectories and plots.
+//!
+//! Each body becomes one rapier body with one collider of its shape (a mesh
+//! body collides through the convex hull of its mesh, which also gives its
+//! mass properties); the granular force is computed on the body's own facet
+//! mesh, the one `sandsim force` uses. A `floor` in the medium becomes a fixed
+//! slab whose top is at that height. Dynamic bodies start with the scene's
+//! velocity handed to rapier half a substep behind
+//! ([`sandsim_rapier::staggered_velocity`]); kinematic bodies move at their
+//! prescribed velocity and the granular force on them is read back.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use nalgebra::{Point3, Vector3};
+use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, Vector};
+use sandsim_law::analytic::Intruder;
+use sandsim_law::impact::{LinearImpact, SphereDrag, SphereImpact};
+use sandsim_law::{Effect, FacetMesh, Law, Medium};
+use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
+use sandsim_rapier::{staggered_velocity, GranularForces};
+use serde_json::{json, Value};
+
+use crate::cli::Failure;
+use crate::plot::{xy_plot, Series};
+use crate::scene::{Body, Motion, Scene, Shape};
+
+/// A body is at rest when its centre of mass moves slower than this, and no
+/// point of it moves faster through its rotation, m/s (the acceptance bound
+/// of DESIGN.md §2 for rest).
+pub const REST_SPEED: f64 = 1e-6;
+
+/// At most this many samples per body are kept for the CSV files and plots
+/// (every step for shorter runs); the summary uses every step.
+pub const MAX_SAMPLES: usize = 20_000;
+
+/// One recorded instant of a body.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    /// Time, s.
+    pub time: f64,
+    /// Position of the body origin, m, world frame.
+    pub position: Vector3<f64>,
+    /// Velocity of the body origin, m/s, world frame.
+    pub velocity: Vector3<f64>,
+    /// Angular velocity, rad/s, world frame.
+    pub angular_velocity: Vector3<f64>,
+    /// Depth of the lowest point below the free surface, m (negative above it).
+    pub depth: f64,
+    /// Granular force applied over the step that ends here, N, world frame.
+    pub force: Vector3<f64>,
+    /// Its torque about the centre of mass, N m, world frame.
+    pub torque: Vector3<f64>,
+}
+
+/// What happened to one body.
+#[derive(Clone, Debug)]
+pub struct BodyRun {
+    /// The body's name.
+    pub name: String,
+    /// Facets of its granular mesh.
+    pub facets: usize,
+    /// Whether it was kinematic.
+    pub kinematic: bool,
+    /// Samples (at most [`MAX_SAMPLES`]).
+    pub samples: Vec<Sample>,
+    /// Final position of the body origin, m.
+    pub final_position: Vector3<f64>,
+    /// Final velocity of the body origin, m/s.
+    pub final_velocity: Vector3<f64>,
+    /// Final depth of the lowest point, m.
+    pub final_depth: f64,
+    /// Largest depth of the lowest point, m.
+    pub max_depth: f64,
+    /// From when on the body stayed at rest to the end, s.
+    pub time_to_rest: Option<f64>,
+    /// Largest magnitude of the granular force, N.
+    pub max_force: f64,
+    /// The exact final depth of the drop (upright sphere or flat cylinder
+    /// moving vertically, no floor in reach), m.
+    pub exact_final_depth: Option<f64>,
+    /// The closed form of the quasi-static force of an upright sphere,
+    /// cylinder or cone (for the force plot).
+    pub intruder: Option<Intruder>,
+}
+
+/// A finished run.
+#[derive(Clone, Debug)]
+pub struct RunResult {
+    /// Steps taken.
+    pub steps: usize,
+    /// Time step, s.
+    pub timestep: f64,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Per body, in scene order.
+    pub bodies: Vec<BodyRun>,
+    /// Wall-clock time of the stepping, s.
+    pub wall_time: f64,
+}
+
+impl RunResult {
+    /// The summary of DESIGN.md §4 (deterministic: no wall time in it).
+    pub fn summary(&self) -> Value {
+        let v3 = |v: &Vector3<f64>| json!([v.x, v.y, v.z]);
+        let bodies: Vec<Value> = self
+            .bodies
+            .iter()
+            .map(|b| {
+                json!({
+                    "name": b.name,
+                    "motion": if b.kinematic { "kinematic" } else { "dynamic" },
+                    "facets": b.facets,
+                    "final_position": v3(&b.final_position),
+                    "final_velocity": v3(&b.final_velocity),
+                    "final_depth": b.final_depth,
+                    "max_depth": b.max_depth,
+                    "time_to_rest": b.time_to_rest,
+                    "max_force": b.max_force,
+                    "exact_final_depth": b.exact_final_depth,
+                })
+            })
+            .collect();
+        json!({
+            "timestep": self.timestep,
+            "duration": self.duration,
+            "steps": self.steps,
+            "bodies": bodies,
+            "robots": [],
+        })
+    }
+}
+
+/// Progress on stderr when it is a terminal: a bar redrawn at most 10 times a second.
+struct Progress {
+    enabled: bool,
+    last: Instant,
+    label: String,
+}
+
+impl Progress {
+    fn new(label: &str, enabled: bool) -> Self {
+        Progress {
+            enabled: enabled && std::io::stderr().is_terminal(),
+            last: Instant::now() - Duration::from_secs(1),
+            label: label.to_string(),
+        }
+    }
+
+    fn update(&mut self, done: usize, total: usize, time: f64) {
+        if !self.enabled || self.last.elapsed() < Duration::from_millis(100) {
+            return;
+        }
+        self.last = Instant::now();
+        let fraction = done as f64 / total.max(1) as f64;
+        let width = 30;
+        let filled = ((fraction * width as f64) as usize).min(width);
+        eprint!(
+            "\r{} [{}{}] {:3.0}% t = {time:.3} s",
+            self.label,
+            "#".repeat(filled),
+            "-".repeat(width - filled),
+            fraction * 100.0
+        );
+    }
+
+    fn finish(&mut self) {
+        if self.enabled {
+            eprint!("\r\x1b[2K");
+        }
+    }
+}
+
+struct Live {
+    handle: RigidBodyHandle,
+    facets: FacetMesh,
+    reach: f64,
+    run: BodyRun,
+    rest_since: Option<f64>,
+}
+
+/// Steps `scene` for its duration. `progress` draws a bar on stderr if it is a terminal.
+pub fn simulate(scene: &Scene, progress: bool) -> Result<RunResult, Failure> {
+    simulate_with(scene, progress, |_| {})
+}
+
+/// As [`simulate`], calling `observe` with the plugin after every step.
+pub fn simulate_with(
+    scene: &Scene,
+    progress: bool,
+    mut observe: impl FnMut(&GranularForces),
+) -> Result<RunResult, Failure> {
+    let dt = scene.simulation.timestep;
+    let gravity = scene.simulation.gravity;
+    let mut world = PhysicsWorld::new();
+    world.gravity = vector_to_rapier(&gravity);
+    world.integration_parameters.dt = dt as f32;
+    if let Some(floor) = scene.floor {
+        // A slab 2 m thick and 2 km wide whose top is the floor.
+        let bed = world
+            .bodies
+            .insert(RigidBodyBuilder::fixed().translation(Vector::new(
+                0.0,
+                0.0,
+                (floor - 1.0) as f32,
+            )));
+        world.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(1e3, 1e3, 1.0),
+            bed,
+            &mut world.bodies,
+        );
+    }
+    let mut sand = GranularForces::new(scene.medium.clone());
+    let mut live = Vec::with_capacity(scene.bodies.len());
+    for body in &scene.bodies {
+        live.push(insert(scene, body, &mut world, &mut sand)?);
+    }
+    let steps = (scene.simulation.duration / dt).round().max(1.0) as usize;
+    let stride = steps.div_ceil(MAX_SAMPLES).max(1);
+    let surface = scene.medium.surface();
+    let mut bar = Progress::new(
+        &scene
+            .file
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        progress,
+    );
+    let started = Instant::now();
+    for (l, body) in live.iter_mut().zip(&scene.bodies) {
+        let mut s = sample(&world, l, &sand, surface, 0.0);
+        // Rapier holds the staggered start velocity: report the scene's.
+        s.velocity = body.velocity;
+        l.run.samples.push(s);
+        l.run.max_depth = s.depth;
+    }
+    for step in 1..=steps {
+        sand.apply(
+            &mut world.bodies,
+            &world.colliders,
+            &world.integration_parameters,
+            world.gravity,
+        );
+        world.step();
+        observe(&sand);
+        let time = step as f64 * dt;
+        for l in &mut live {
+            let s = sample(&world, l, &sand, surface, time);
+            let finite = s.position.iter().all(|x| x.is_finite())
+                && s.velocity.iter().all(|x| x.is_finite())
+                && s.angular_velocity.iter().all(|x| x.is_finite());
+            if !finite {
+                bar.finish();
+                return Err(Failure::Runtime(anyhow::anyhow!(
+                    "{}: body {:?} reached a non-finite state at t = {time} s",
+                    scene.file.display(),
+                    l.run.name
+                )));
+            }
+            l.run.max_depth = l.run.max_depth.max(s.depth);
+            l.run.max_force = l.run.max_force.max(s.force.norm());
+            let speed = s.velocity.norm().max(s.angular_velocity.norm() * l.reach);
+            if speed < REST_SPEED {
+                l.rest_since.get_or_insert(time);
+            } else {
+                l.rest_since = None;
+            }
+            if step % stride == 0 || step == steps {
+                l.run.samples.push(s);
+            }
+        }
+        bar.update(step, steps, time);
+    }
+    bar.finish();
+    let wall_time = started.elapsed().as_secs_f64();
+    let bodies = live
+        .into_iter()
+        .map(|mut l| {
+            let last = *l.run.samples.last().expect("the initial sample");
+            l.run.final_position = last.position;
+            l.run.final_velocity = last.velocity;
+            l.run.final_depth = last.depth;
+            l.run.time_to_rest = l.rest_since;
+            l.run
+        })
+        .collect();
+    Ok(RunResult {
+        steps,
+        timestep: dt,
+        duration: steps as f64 * dt,
+        bodies,
+        wall_time,
+    })
+}
+
+/// The rapier body and collider of a scene body, tracked by the plugin.
+fn insert(
+    scene: &Scene,
+    body: &Body,
+    world: &mut PhysicsWorld,
+    sand: &mut GranularForces,
+) -> Result<Live, Failure> {
+    let mesh = body.mesh(&scene.file)?;
+    let facets = body.facets(&scene.file)?;
+    let kinematic = body.motion == Motion::Kinematic;
+    let mass = match (body.mass, kinematic) {
+        (Some(m), _) => m,
+        (None, true) => 1.0, // irrelevant: a kinematic body's motion is prescribed
+        (None, false) => {
+            return Err(body
+                .error(
+                    &scene.file,
+                    "mass",
+                    "a dynamic body needs a mass (kg); or set motion = \"kinematic\"".into(),
+                )
+                .into())
+        }
+    };
+    // The collider, in the body frame: parry's cylinders and cones have their
+    // axis along y (a cone's apex at +y), ours along z (apex at -z).
+    let quarter = std::f32::consts::FRAC_PI_2;
+    let collider = match &body.shape {
+        Shape::Sphere { radius } => ColliderBuilder::ball(*radius as f32),
+        Shape::Cylinder { radius, height } => {
+            ColliderBuilder::cylinder((height / 2.0) as f32, *radius as f32)
+                .rotation(Vector::new(quarter, 0.0, 0.0))
+        }
+        Shape::Cone { radius, height } => {
+            ColliderBuilder::cone((height / 2.0) as f32, *radius as f32)
+                .rotation(Vector::new(-quarter, 0.0, 0.0))
+        }
+        Shape::Box { size } => ColliderBuilder::cuboid(
+            (size.x / 2.0) as f32,
+            (size.y / 2.0) as f32,
+            (size.z / 2.0) as f32,
+        ),
+        Shape::Mesh { .. } => {
+            let points: Vec<Vector> = mesh
+                .vertices
+                .iter()
+                .map(|p| vector_to_rapier(&p.coords))
+                .collect();
+            ColliderBuilder::convex_hull(&points).ok_or_else(|| {
+                body.error(
+                    &scene.file,
+                    "mesh",
+                    "its convex hull is degenerate (flat or too few points)".into(),
+                )
+            })?
+        }
+    }
+    .mass(mass as f32);
+    let rotation = body.world_from_body.rotation.scaled_axis();
+    let builder = if kinematic {
+        RigidBodyBuilder::kinematic_velocity_based()
+    } else {
+        RigidBodyBuilder::dynamic()
+    }
+    .translation(vector_to_rapier(&body.world_from_body.translation.vector))
+    .rotation(vector_to_rapier(&rotation))
+    .angvel(vector_to_rapier(&body.angular_velocity));
+    let (handle, collider_handle) = world.insert(builder, collider);
+    // The scene gives the velocity of the body origin; rapier wants that of
+    // the centre of mass.
+    let rb = &world.bodies[handle];
+    let com = vector_from_rapier(rb.mass_properties().world_com);
+    let origin = body.world_from_body.translation.vector;
+    let v_com = body.velocity + body.angular_velocity.cross(&(com - origin));
+    let v_com = vector_to_rapier(&v_com);
+    let v_start = if kinematic {
+        v_com
+    } else {
+        staggered_velocity(v_com, world.gravity, &world.integration_parameters)
+    };
+    world.bodies[handle].set_linvel(v_start, true);
+    // The granular mesh in the collider's frame.
+    let body_from_collider = world.colliders[collider_handle]
+        .position_wrt_parent()
+        .map(isometry_from_rapier)
+        .unwrap_or_else(nalgebra::Isometry3::identity);
+    sand.track_mesh(
+        &world.colliders,
+        collider_handle,
+        mesh.transformed(&body_from_collider.inverse()),
+    )
+    .map_err(|e| Failure::Input(format!("{}: {}: {e}", scene.file.display(), body.field())))?;
+    let reach = facets.reach();
+    let intruder = upright_intruder(body);
+    let exact_final_depth = if kinematic {
+        None
+    } else {
+        intruder.and_then(|i| exact_depth(scene, body, &i, mass, &facets))
+    };
+    Ok(Live {
+        handle,
+        reach,
+        run: BodyRun {
+            name: body.name.clone(),
+            facets: facets.len(),
+            kinematic,
+            samples: Vec::new(),
+            final_position: Vector3::zeros(),
+            final_velocity: Vector3::zeros(),
+            final_depth: 0.0,
+            max_depth: f64::NEG_INFINITY,
+            time_to_rest: None,
+            max_force: 0.0,
+            exact_final_depth,
+            intruder,
+        },
+        facets,
+        rest_since: None,
+    })
+}
+
+/// The closed form of an upright (axis along z) sphere, cylinder or cone.
+fn upright_intruder(body: &Body) -> Option<Intruder> {
+    let axis = body.world_from_body.rotation * Vector3::z();
+    let upright = (axis - Vector3::z()).norm() < 1e-9;
+    match body.shape {
+        Shape::Sphere { radius } => Some(Intruder::Sphere { radius }),
+        Shape::Cylinder { radius, height } if upright => {
+            Some(Intruder::Cylinder { radius, height })
+        }
+        Shape::Cone { radius, height } if upright => Some(Intruder::Cone {
+            half_angle: (radius / height).atan(),
+            height,
+        }),
+        _ => None,
+    }
+}
+
+/// The exact final depth of a body falling vertically onto the bed, m: an
+/// upright sphere or flat cylinder, without rotation or side motion, under
+/// the normal law and vertical gravity, stopping above any floor.
+fn exact_depth(
+    scene: &Scene,
+    body: &Body,
+    intruder: &Intruder,
+    mass: f64,
+    facets: &FacetMesh,
+) -> Option<f64> {
+    let medium: &Medium = &scene.medium;
+    let g = scene.simulation.gravity;
+    let vertical = g.xy().norm() == 0.0
+        && body.velocity.xy().norm() == 0.0
+        && body.angular_velocity.norm() == 0.0
+        && body.velocity.z <= 0.0
+        && medium.law() == Law::Normal
+        && medium.has(Effect::QuasiStatic)
+        && !medium.has(Effect::TangentialFriction);
+    if !vertical {
+        return None;
+    }
+    let g = g.norm();
+    let k = medium.pressure_gradient();
+    let c_rho = if medium.has(Effect::InertialDrag) {
+        medium.drag_density()
+    } else {
+        0.0
+    };
+    // Height of the lowest point above the surface, and speed at the surface.
+    let lowest = lowest_point(facets, &body.world_from_body);
+    let height = lowest - medium.surface();
+    if height < 0.0 {
+        return None; // starts in the sand: not a drop
+    }
+    let v0 = (body.velocity.z * body.velocity.z + 2.0 * g * height).sqrt();
+    let depth = match *intruder {
+        Intruder::Cylinder { radius, .. } => {
+            let area = std::f64::consts::PI * radius * radius;
+            LinearImpact::new(mass, g, k * area, c_rho * area, v0)
+                .ok()?
+                .depth()
+                .ok()?
+        }
+        Intruder::Sphere { radius } => {
+            let drag = if c_rho > 0.0 {
+                SphereDrag::Element { c_rho }
+            } else {
+                SphereDrag::None
+            };
+            SphereImpact::new(mass, g, radius, k, drag, v0)
+                .ok()?
+                .depth()
+                .ok()?
+        }
+        Intruder::Cone { .. } => return None,
+    };
+    match scene.floor {
+        Some(floor) if medium.surface() - depth <= floor => None,
+        _ => Some(depth),
+    }
+}
+
+/// World height of the lowest vertex of `facets` at `pose`, m.
+fn lowest_point(facets: &FacetMesh, pose: &nalgebra::Isometry3<f64>) -> f64 {
+    let down_in_body = pose.rotation.inverse() * -Vector3::z();
+    pose.translation.vector.z - facets.support(&down_in_body)
+}
+
+fn sample(
+    world: &PhysicsWorld,
+    l: &Live,
+    sand: &GranularForces,
+    surface: f64,
+    time: f64,
+) -> Sample {
+    let rb = &world.bodies[l.handle];
+    let pose = isometry_from_rapier(rb.position());
+    let com = Point3::from(vector_from_rapier(rb.mass_properties().world_com));
+    let w = vector_from_rapier(rb.angvel());
+    let origin = Point3::from(pose.translation.vector);
+    let velocity = vector_from_rapier(rb.linvel()) + w.cross(&(origin - com));
+    let wrench = sand.body_wrench(l.handle);
+    Sample {
+        time,
+        position: pose.translation.vector,
+        velocity,
+        angular_velocity: w,
+        depth: surface - lowest_point(&l.facets, &pose),
+        force: wrench.map_or_else(Vector3::zeros, |w| w.force),
+        torque: wrench.map_or_else(Vector3::zeros, |w| w.torque),
+    }
+}
+
+/// A file name made of the body name's letters, digits, `-` and `_`.
+fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Writes `summary.json`, one CSV per body, `depth.svg` and one
+/// `force_<body>.svg` per body into `out`; returns the files written.
+pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let mut written = Vec::new();
+    let summary = out.join("summary.json");
+    std::fs::write(
+        &summary,
+        serde_json::to_string_pretty(&result.summary())? + "\n",
+    )
+    .with_context(|| format!("cannot write {}", summary.display()))?;
+    written.push(summary);
+    for (i, b) in result.bodies.iter().enumerate() {
+        let path = out.join(format!("{}.csv", file_stem(&b.name)));
+        let mut text = String::from(
+            "time_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,depth_m,fx_n,fy_n,fz_n,tx_n_m,ty_n_m,tz_n_m\n",
+        );
+        for s in &b.samples {
+            let mut row = vec![s.time];
+            row.extend(s.position.iter());
+            row.extend(s.velocity.iter());
+            row.extend(s.angular_velocity.iter());
+            row.push(s.depth);
+            row.extend(s.force.iter());
+            row.extend(s.torque.iter());
+            let cells: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+            text.push_str(&cells.join(","));
+            text.push('\n');
+        }
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        written.push(path);
+        let force_path = out.join(format!("force_{}.svg", file_stem(&b.name)));
+        let mut series = vec![Series {
+            label: format!("{}: granular force (vertical)", b.name),
+            // In the sand only: above it the force is zero.
+            points: b
+                .samples
+                .iter()
+                .filter(|s| s.depth >= 0.0)
+                .map(|s| (s.depth, s.force.z))
+                .collect(),
+            markers: false,
+            color: i,
+        }];
+        if let Some(intruder) = b.intruder {
+            let k = medium.pressure_gradient();
+            let max = b.max_depth.max(0.0);
+            let analytic = (0..=200)
+                .map(|j| {
+                    let z = max * j as f64 / 200.0;
+                    (z, intruder.force(medium.law(), k, z))
+                })
+                .collect();
+            series.push(Series {
+                label: "analytic quasi-static F(z)".into(),
+                points: analytic,
+                markers: false,
+                color: i + 1,
+            });
+        }
+        xy_plot(
+            &force_path,
+            &format!("{}: granular force against depth", b.name),
+            "depth of the lowest point (m)",
+            "vertical granular force (N)",
+            &series,
+        )?;
+        written.push(force_path);
+    }
+    let depth_path = out.join("depth.svg");
+    let series: Vec<Series> = result
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(i, b)| Series {
+            label: b.name.clone(),
+            points: b.samples.iter().map(|s| (s.time, s.depth)).collect(),
+            markers: false,
+            color: i,
+        })
+        .collect();
+    xy_plot(
+        &depth_path,
+        "depth of the lowest point against time",
+        "time (s)",
+        "depth (m)",
+        &series,
+    )?;
+    written.push(depth_path);
+    Ok(written)
+}
+
+/// The summary as text, one line per body.
+pub fn summary_text(result: &RunResult, world: &str) -> String {
+    let mut text = format!(
+        "{world}: {} steps of {} s ({} s simulated, {:.2} s wall, {:.0}x real time)\n",
+        result.steps,
+        result.timestep,
+        result.duration,
+        result.wall_time,
+        result.duration / result.wall_time.max(1e-9)
+    );
+    for b in &result.bodies {
+        let rest = b.time_to_rest.map_or("not at rest".to_string(), |t| {
+            format!("at rest from {t:.4} s")
+        });
+        let exact = b
+            .exact_final_depth
+            .map_or(String::new(), |d| format!(" (exact {d:.6} m)"));
+        text.push_str(&format!(
+            "  {}: final depth {:.6} m{exact}, max depth {:.6} m, {rest}, max force {:.4} N\n",
+            b.name, b.final_depth, b.max_depth, b.max_force
+        ));
+    }
+    text
+}

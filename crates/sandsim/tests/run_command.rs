@@ -1,0 +1,102 @@
+//! `sandsim run` on the default drop world stops both bodies at the exact
+//! depth, reports rest, and writes its summary, CSV trajectories and plots;
+//! bare `sandsim` runs the same built-in world.
+use std::path::Path;
+use std::process::Command;
+
+fn world() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/drop.toml")
+}
+
+#[test]
+fn run_writes_a_summary_that_matches_the_exact_drop() {
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_command");
+    let _ = std::fs::remove_dir_all(&out);
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(world())
+        .arg("--json")
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(0), "{stderr}");
+    // Not a terminal: no progress bar.
+    assert!(stderr.is_empty(), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v, file, "stdout and summary.json differ");
+    assert_eq!(v["steps"], 600);
+    assert!(v["robots"].as_array().unwrap().is_empty());
+    let bodies = v["bodies"].as_array().unwrap();
+    assert_eq!(bodies.len(), 2);
+    for b in bodies {
+        let name = b["name"].as_str().unwrap();
+        let depth = b["final_depth"].as_f64().unwrap();
+        let exact = b["exact_final_depth"].as_f64().unwrap();
+        // The plugin's drop tests hold 5e-3 at 1 ms (measured 1.4e-3 at worst).
+        assert!(
+            (depth / exact - 1.0).abs() < 5e-3,
+            "{name}: {depth} vs {exact}"
+        );
+        // It stopped there: max depth is the final one, and it came to rest.
+        assert!(
+            (b["max_depth"].as_f64().unwrap() - depth).abs() < 1e-9,
+            "{b}"
+        );
+        let rest = b["time_to_rest"].as_f64().unwrap();
+        // 0.2 s of free fall from 20 cm, then ~0.05 s in the sand.
+        assert!(rest > 0.2 && rest < 0.35, "{name}: rest at {rest}");
+        let velocity = b["final_velocity"].as_array().unwrap();
+        let speed: f64 = velocity
+            .iter()
+            .map(|x| x.as_f64().unwrap().powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(speed < 1e-6, "{name}: {speed}");
+        // Peak of weight plus deceleration: well above m g, below the impact bound.
+        assert!(b["max_force"].as_f64().unwrap() > 1.0, "{b}");
+        let csv = std::fs::read_to_string(out.join(format!("{name}.csv"))).unwrap();
+        let mut lines = csv.lines();
+        assert!(lines.next().unwrap().starts_with("time_s,x_m,y_m,z_m"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 601, "initial state plus one row per step");
+        assert!(rows
+            .iter()
+            .all(|r| r.len() == 17 && r.iter().all(|x| x.is_finite())));
+        // The last row is the summary's final state.
+        assert_eq!(rows[600][10], depth);
+        let svg = std::fs::read_to_string(out.join(format!("force_{name}.svg"))).unwrap();
+        assert!(svg.contains("analytic quasi-static F(z)"));
+    }
+    assert!(std::fs::metadata(out.join("depth.svg")).unwrap().len() > 1000);
+}
+
+#[test]
+fn bare_sandsim_runs_the_built_in_drop_world() {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bare_sandsim");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(text.contains("built-in drop world"), "{text}");
+    assert!(
+        text.contains("sphere: final depth") && text.contains("(exact"),
+        "{text}"
+    );
+    assert!(text.contains("written to out/drop/"), "{text}");
+    assert!(dir.join("out/drop/depth.svg").exists());
+}
