@@ -9,7 +9,7 @@ use sandsim_law::{try_evaluate, BodyState};
 use serde_json::json;
 
 use crate::scene::{self, SceneError};
-use crate::{run, validate};
+use crate::{figure, run, validate};
 
 /// Granular ground for robot simulation: the resistive force of Brzinski,
 /// Mayor & Durian (PRL 2013) on triangulated bodies. SI units, z up.
@@ -39,6 +39,19 @@ enum Command {
         /// Scene file (TOML).
         world: PathBuf,
         /// Print JSON: {"bodies":[{"name", "force", "torque", "facets", "submerged_facets"}]}.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The paper's figures from simulations: 1 and 2 the lowering curves, 3
+    /// the impact depth against U/Uc; exits 1 if a point misses the exact value.
+    Figure {
+        /// 1, 2 or 3.
+        #[arg(value_parser = clap::value_parser!(u8).range(1..=3))]
+        number: u8,
+        /// Folder for the plots and figureN.json.
+        #[arg(long, default_value = "out/figures")]
+        out: PathBuf,
+        /// Print the JSON instead of the table.
         #[arg(long)]
         json: bool,
     },
@@ -85,6 +98,28 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
     match cli.command {
         Some(Command::Force { world, json }) => force(&world, json).map(|()| true),
         Some(Command::Validate { out, json }) => run_validate(&out, json),
+        Some(Command::Figure { number, out, json }) => {
+            let report = if number == 3 {
+                figure::impact(&out, &figure::FIGURE3_AIRFLOWS)?
+            } else {
+                figure::lowering(number, &out)?
+            };
+            let mut stdout = std::io::stdout().lock();
+            if json {
+                writeln!(
+                    stdout,
+                    "{}",
+                    serde_json::to_string_pretty(&report.json).context("json")?
+                )?;
+            } else {
+                write!(stdout, "{}", report.text)?;
+                writeln!(stdout, "written to {}/", out.display())?;
+                for f in &report.written {
+                    writeln!(stdout, "  {}", f.display())?;
+                }
+            }
+            Ok(report.passed)
+        }
         Some(Command::Run { world, out, json }) => {
             let scene = scene::load(&world)?;
             let out = out.unwrap_or_else(|| default_out(&world));

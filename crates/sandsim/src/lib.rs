@@ -28,6 +28,7 @@
 #![warn(missing_docs)]
 
 pub mod cli;
+pub mod figure;
 pub mod plot;
 pub mod run;
 pub mod scene;

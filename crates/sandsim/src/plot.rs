@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 /// One series: a line (analytic) or points (computed).
 pub struct Series {
-    /// Legend label.
+    /// Legend label (none if empty).
     pub label: String,
     /// (x, y) pairs.
     pub points: Vec<(f64, f64)>,
@@ -92,26 +92,30 @@ where
     for s in series {
         let color = Palette99::pick(s.color).to_rgba();
         if s.markers {
-            chart
+            let drawn = chart
                 .draw_series(
                     s.points
                         .iter()
                         .map(|&(x, y)| Circle::new((x, y), 4, color.stroke_width(2))),
                 )
-                .map_err(|e| e.to_string())?
-                .label(s.label.clone())
-                .legend(move |(x, y)| Circle::new((x + 8, y), 4, color.stroke_width(2)));
+                .map_err(|e| e.to_string())?;
+            if !s.label.is_empty() {
+                drawn
+                    .label(s.label.clone())
+                    .legend(move |(x, y)| Circle::new((x + 8, y), 4, color.stroke_width(2)));
+            }
         } else {
-            chart
+            let drawn = chart
                 .draw_series(LineSeries::new(
                     s.points.iter().copied(),
                     color.stroke_width(2),
                 ))
-                .map_err(|e| e.to_string())?
-                .label(s.label.clone())
-                .legend(move |(x, y)| {
+                .map_err(|e| e.to_string())?;
+            if !s.label.is_empty() {
+                drawn.label(s.label.clone()).legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
                 });
+            }
         }
     }
     Ok(())

@@ -52,6 +52,9 @@ pub struct Sample {
     pub depth: f64,
     /// Granular force applied over the step that ends here, N, world frame.
     pub force: Vector3<f64>,
+    /// Depth of the lowest point at the start of that step, m: where the
+    /// force on a kinematic body was evaluated (the force plots pair them).
+    pub force_depth: f64,
     /// Its torque about the centre of mass, N m, world frame.
     pub torque: Vector3<f64>,
 }
@@ -180,6 +183,8 @@ struct Live {
     reach: f64,
     run: BodyRun,
     rest_since: Option<f64>,
+    /// Depth at the last sample, m.
+    last_depth: f64,
 }
 
 /// Steps `scene` for its duration. `progress` draws a bar on stderr if it is a terminal.
@@ -234,6 +239,8 @@ pub fn simulate_with(
         let mut s = sample(&world, l, &sand, surface, 0.0);
         // Rapier holds the staggered start velocity: report the scene's.
         s.velocity = body.velocity;
+        s.force_depth = s.depth;
+        l.last_depth = s.depth;
         l.run.samples.push(s);
         l.run.max_depth = s.depth;
     }
@@ -249,6 +256,7 @@ pub fn simulate_with(
         let time = step as f64 * dt;
         for l in &mut live {
             let s = sample(&world, l, &sand, surface, time);
+            l.last_depth = s.depth;
             let finite = s.position.iter().all(|x| x.is_finite())
                 && s.velocity.iter().all(|x| x.is_finite())
                 && s.angular_velocity.iter().all(|x| x.is_finite());
@@ -413,11 +421,12 @@ fn insert(
         },
         facets,
         rest_since: None,
+        last_depth: f64::NAN,
     })
 }
 
 /// The closed form of an upright (axis along z) sphere, cylinder or cone.
-fn upright_intruder(body: &Body) -> Option<Intruder> {
+pub(crate) fn upright_intruder(body: &Body) -> Option<Intruder> {
     let axis = body.world_from_body.rotation * Vector3::z();
     let upright = (axis - Vector3::z()).norm() < 1e-9;
     match body.shape {
@@ -436,7 +445,7 @@ fn upright_intruder(body: &Body) -> Option<Intruder> {
 /// The exact final depth of a body falling vertically onto the bed, m: an
 /// upright sphere or flat cylinder, without rotation or side motion, under
 /// the normal law and vertical gravity, stopping above any floor.
-fn exact_depth(
+pub(crate) fn exact_depth(
     scene: &Scene,
     body: &Body,
     intruder: &Intruder,
@@ -522,6 +531,7 @@ fn sample(
         velocity,
         angular_velocity: w,
         depth: surface - lowest_point(&l.facets, &pose),
+        force_depth: l.last_depth,
         force: wrench.map_or_else(Vector3::zeros, |w| w.force),
         torque: wrench.map_or_else(Vector3::zeros, |w| w.torque),
     }
@@ -555,7 +565,7 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
     for (i, b) in result.bodies.iter().enumerate() {
         let path = out.join(format!("{}.csv", file_stem(&b.name)));
         let mut text = String::from(
-            "time_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,depth_m,fx_n,fy_n,fz_n,tx_n_m,ty_n_m,tz_n_m\n",
+            "time_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,depth_m,fx_n,fy_n,fz_n,tx_n_m,ty_n_m,tz_n_m,force_depth_m\n",
         );
         for s in &b.samples {
             let mut row = vec![s.time];
@@ -565,6 +575,7 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
             row.push(s.depth);
             row.extend(s.force.iter());
             row.extend(s.torque.iter());
+            row.push(s.force_depth);
             let cells: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
             text.push_str(&cells.join(","));
             text.push('\n');
@@ -578,8 +589,8 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
             points: b
                 .samples
                 .iter()
-                .filter(|s| s.depth >= 0.0)
-                .map(|s| (s.depth, s.force.z))
+                .filter(|s| s.force_depth >= 0.0)
+                .map(|s| (s.force_depth, s.force.z))
                 .collect(),
             markers: false,
             color: i,

@@ -67,7 +67,7 @@ fn run_writes_a_summary_that_matches_the_exact_drop() {
         assert_eq!(rows.len(), 601, "initial state plus one row per step");
         assert!(rows
             .iter()
-            .all(|r| r.len() == 17 && r.iter().all(|x| x.is_finite())));
+            .all(|r| r.len() == 18 && r.iter().all(|x| x.is_finite())));
         // The last row is the summary's final state.
         assert_eq!(rows[600][10], depth);
         let svg = std::fs::read_to_string(out.join(format!("force_{name}.svg"))).unwrap();
