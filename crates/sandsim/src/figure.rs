@@ -157,13 +157,13 @@ fn family(name: &str) -> &'static str {
     }
 }
 
+/// One lowering curve: body name, worst relative error, computed and
+/// analytic (depth m, force N) points.
+type Curve = (String, f64, Vec<(f64, f64)>, Vec<(f64, f64)>);
+
 /// Worst relative error of each body's lowering curve, with the curve's
 /// computed and analytic points scaled by `1 / (1 - U/Uc)` if `scaled`.
-fn lowering_points(
-    result: &RunResult,
-    scene: &Scene,
-    scaled: bool,
-) -> Vec<(String, f64, Vec<(f64, f64)>, Vec<(f64, f64)>)> {
+fn lowering_points(result: &RunResult, scene: &Scene, scaled: bool) -> Vec<Curve> {
     let k = scene.medium.pressure_gradient();
     let factor = if scaled {
         scene.medium.airflow_factor()
