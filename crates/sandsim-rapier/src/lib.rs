@@ -77,6 +77,23 @@
 //! the drag second order at moderate speed but 6 % wrong for a 100 m/s
 //! impact at 1 ms, so the robust first-order estimate stays.
 //!
+//! ## Cost
+//!
+//! Only what is needed is evaluated, and every shortcut gives exactly the
+//! result of the full evaluation:
+//! - a body whose tracked colliders' bounding spheres lie wholly above the
+//!   surface, even after this step's motion, is skipped (the law would give
+//!   exactly zero);
+//! - a body whose pose, twist, step and collider offsets are bit-identical to
+//!   the last step's (at rest in the sand: the hold leaves rapier's state
+//!   unchanged) gets the last wrench again;
+//! - when the quasi-static term alone already holds a body, the (dissipative)
+//!   drag is not evaluated: it could not change the hold;
+//! - effects the medium does not enable are never evaluated.
+//!
+//! [`GranularForces::stats`] counts each case (`tests/effect_counters.rs`,
+//! `tests/rest_is_free.rs`).
+//!
 //! ## Initial velocities: half a substep behind
 //!
 //! Rapier integrates each of its `N` substeps `h = dt / N` by symplectic
@@ -158,6 +175,9 @@ struct Group {
     /// Whether `apply` left a granular force on the body in the last step (to
     /// be reset once the body leaves the sand).
     forced: bool,
+    /// The bits of everything the last evaluation depended on (empty if the
+    /// last step did not evaluate the body).
+    key: Vec<u64>,
 }
 
 /// Cumulative counters of what [`GranularForces::apply`] did, since the
@@ -171,6 +191,10 @@ pub struct PluginStats {
     pub steps: u64,
     /// Bodies for which the law was evaluated (summed over steps).
     pub bodies_evaluated: u64,
+    /// Bodies whose pose, twist and step were bit-identical to the last
+    /// step's (at rest in the sand): the last wrench was applied again without
+    /// evaluating the law, which would give the same result (summed over steps).
+    pub bodies_reused: u64,
     /// Bodies skipped because every tracked collider's bounding sphere lay
     /// wholly above the surface, even after this step's motion (summed over steps).
     pub bodies_culled: u64,
@@ -325,6 +349,7 @@ impl GranularForces {
                     members: vec![i],
                     last: None,
                     forced: forced.contains(&t.body),
+                    key: Vec::new(),
                 }),
             }
         }
@@ -502,8 +527,65 @@ impl GranularForces {
                 group.forced = false;
             }
             group.last = Some(Wrench::zero(com));
+            group.key.clear();
             return;
         }
+        // Bit-identical inputs give a bit-identical result: a body at rest in
+        // the sand (rapier leaves its pose and twist unchanged) reuses the last
+        // step's wrench without evaluating the law.
+        scratch.key.clear();
+        let pose = body.position();
+        let f32s = [
+            pose.translation.x,
+            pose.translation.y,
+            pose.translation.z,
+            pose.rotation.x,
+            pose.rotation.y,
+            pose.rotation.z,
+            pose.rotation.w,
+            body.linvel().x,
+            body.linvel().y,
+            body.linvel().z,
+            body.angvel().x,
+            body.angvel().y,
+            body.angvel().z,
+        ];
+        scratch.key.extend(f32s.iter().map(|x| x.to_bits() as u64));
+        scratch
+            .key
+            .extend([dt, ahead, g.x, g.y, g.z].iter().map(|x| x.to_bits()));
+        for &i in &group.members {
+            if let Some(p) = colliders
+                .get(self.tracked[i].collider)
+                .and_then(|c| c.position_wrt_parent())
+            {
+                let c = [
+                    p.translation.x,
+                    p.translation.y,
+                    p.translation.z,
+                    p.rotation.x,
+                    p.rotation.y,
+                    p.rotation.z,
+                    p.rotation.w,
+                ];
+                scratch.key.extend(c.iter().map(|x| x.to_bits() as u64));
+            }
+        }
+        if let (true, Some(applied)) = (group.key == scratch.key, group.last) {
+            self.stats.bodies_reused += 1;
+            if dynamic {
+                body.reset_forces(false);
+                body.reset_torques(false);
+                group.forced = false;
+                if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
+                    body.add_force(vector_to_rapier(&applied.force), true);
+                    body.add_torque(vector_to_rapier(&applied.torque), true);
+                    group.forced = true;
+                }
+            }
+            return;
+        }
+        std::mem::swap(&mut group.key, &mut scratch.key);
         self.stats.bodies_evaluated += 1;
         // The pose `ahead` seconds on (see the crate doc): rotate about the
         // centre of mass, translate with it.
@@ -552,7 +634,7 @@ impl GranularForces {
             }
             Some(total)
         };
-        let Scratch { parts, extra } = scratch;
+        let Scratch { parts, extra, .. } = scratch;
         let evaluated = match (&self.split, dynamic) {
             (Some((quasi, drag)), true) => (|| {
                 // Drag is quadratic in the speed: evaluated at the end-of-step
@@ -560,6 +642,12 @@ impl GranularForces {
                 // velocity with the drag at the free twist, then take the drag
                 // at the mid-step twist.
                 let q = evaluate_all(quasi, &v_free, &w, parts)?;
+                // Drag is dissipative: if the rest of the law already holds
+                // the body, the drag cannot change the outcome (a resting
+                // body costs one evaluation, not three).
+                if q.is_finite() && holds(body, &q.about(com), &v_free, &w, dt) {
+                    return Some(q);
+                }
                 let d0 = evaluate_all(drag, &v_free, &w, extra)?;
                 let mass = body.mass() as f64;
                 if mass <= 0.0 {
@@ -612,6 +700,7 @@ impl GranularForces {
                     group.forced = false;
                 }
                 group.last = None;
+                group.key.clear();
                 return;
             }
         };
@@ -679,6 +768,7 @@ type Part = (usize, Wrench, EvalStats);
 struct Scratch {
     parts: Vec<Part>,
     extra: Vec<Part>,
+    key: Vec<u64>,
 }
 
 /// The wrench the medium exerts on a dynamic body this step, from the law's
@@ -705,13 +795,8 @@ fn resist(
     if mass <= 0.0 || dt <= 0.0 {
         return zero;
     }
-    let inertia = inv_inertia
-        .try_inverse()
-        .filter(|m| m.iter().all(|x| x.is_finite()));
-    let iw = inertia.map_or_else(Vector3::zeros, |i| i * w);
-    let needed = mass * v_free.norm_squared() + w.dot(&iw);
-    let available = -(v_free.dot(&law.force) + w.dot(&law.torque)) * dt;
-    if needed > 0.0 && available >= needed {
+    let iw = inertia_times(body, w);
+    if holds(body, law, v_free, w, dt) {
         // Hold: cancel the free twist exactly.
         let force = -v_free * (mass / dt);
         let torque = -iw / dt;
@@ -758,6 +843,33 @@ struct Motion {
     spin: f64,
     /// How far ahead the pose is predicted, s.
     ahead: f64,
+}
+
+/// The world inertia tensor of `body` times `w` (zero if it cannot be inverted).
+fn inertia_times(body: &rapier3d::prelude::RigidBody, w: &Vector3<f64>) -> Vector3<f64> {
+    inverse_inertia(body)
+        .try_inverse()
+        .filter(|m| m.iter().all(|x| x.is_finite()))
+        .map_or_else(Vector3::zeros, |i| i * w)
+}
+
+/// Whether the law's wrench `law` (torque about the centre of mass) can
+/// dissipate the whole kinetic energy of the free twist within the step:
+/// `-(v.F + w.T) dt >= v.M v + w.I w` (see [`resist`]).
+fn holds(
+    body: &rapier3d::prelude::RigidBody,
+    law: &Wrench,
+    v_free: &Vector3<f64>,
+    w: &Vector3<f64>,
+    dt: f64,
+) -> bool {
+    let mass = body.mass() as f64;
+    if mass <= 0.0 || dt <= 0.0 {
+        return false;
+    }
+    let needed = mass * v_free.norm_squared() + w.dot(&inertia_times(body, w));
+    let available = -(v_free.dot(&law.force) + w.dot(&law.torque)) * dt;
+    needed > 0.0 && available >= needed
 }
 
 /// What `apply` knows of the coming step.

@@ -646,7 +646,7 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
 /// The summary as text, one line per body.
 pub fn summary_text(result: &RunResult, world: &str) -> String {
     let mut text = format!(
-        "{world}: {} steps of {} s ({} s simulated, {:.2} s wall, {:.0}x real time)\n",
+        "{world}: {} steps of {} s ({} s simulated, {:.2} s wall, {:.1}x real time)\n",
         result.steps,
         result.timestep,
         result.duration,
