@@ -55,28 +55,37 @@
 //!    not enough: it removes one component of the twist, and a body could sink
 //!    while slowly rotating, the rotation paying for the sinking.)
 //!
-//! Inertial drag is quadratic in the speed, so taking it at the end-of-step
-//! velocity would make the step first order: the plugin estimates the
-//! end-of-step twist with the drag at `u_free` (its impulse divided by
-//! `1 + b |v| dt / m`, the exact factor for pure drag, so that a fast impact at
-//! coarse `dt` is estimated right), then evaluates the drag at the mid-step
-//! twist: the mean velocity's direction with the geometric mean of the start
-//! and end speeds, which is exact for pure drag (three evaluations per
-//! collider when drag is on). It is part
-//! of `W`, so the hold rule and the clamp keep a large `b v^2 dt` from
-//! reversing the motion. Rapier keeps user forces and torques between steps
-//! (and resets them separately), so `apply` resets both for the bodies it
-//! drives: add your own after it.
+//! **Inertial drag** is quadratic in the speed and switches on abruptly when a
+//! flat face enters the sand, so it is integrated over the step rather than
+//! sampled once. The plugin estimates the end-of-step velocity with the drag at
+//! `u_free` (its impulse divided by `1 + b |v| dt / m`, the exact factor for
+//! pure drag, so that a fast impact at coarse `dt` is estimated right). Over
+//! the step the speed then follows the pure-drag profile `v0 / (1 + s t)` from
+//! the start to that end speed (linear where the body speeds up), and the
+//! impulse is `integral of D(t) v(t)^2 dt`, with `D` the drag per squared speed
+//! at the pose of time `t`: taken linear between samples, with the squared
+//! speed integrated exactly, which is exact for pure drag. Samples start at
+//! the beginning, middle and end of the step; an interval is halved while the
+//! estimate from it and from its two halves differ by more than 1e-3 of the
+//! step's drag impulse (or 1e-7 of the body's momentum), so a face that enters the sand mid-step is caught at its
+//! crossing time. Where that happened the profile assumed drag over the whole
+//! step, so the impulse is recomputed with the end velocity it gives. The poses
+//! are those of the interval from `-h/2` to `dt - h/2`: rapier's velocity lags
+//! its position by half a substep (below), and the step carries the velocity
+//! across exactly that interval. The drag is part of `W`, so the hold rule and
+//! the clamp keep a large `b v^2 dt` from reversing the motion. Rapier keeps
+//! user forces and torques between steps (and resets them separately), so
+//! `apply` resets both for the bodies it drives: add your own after it.
 //!
 //! **Order in `dt`** (final depth of the paper's cylinder dropped into the
 //! bed, against the exact solution for its facet mesh, `tests/dt_order.rs`):
 //! without drag second order (observed 2.5 to 2.7; 1.0e-5 of the depth at
-//! 1 ms), with drag first order (observed 0.96 to 0.99; 4e-4 to 9e-4 at
-//! 1 ms, 5e-5 to 1.3e-4 at 0.125 ms). The drag estimate does not model
-//! rapier's half-substep velocity lag (below); correcting it linearly made
-//! the drag second order at moderate speed but 6 % wrong for a 100 m/s
-//! impact at 1 ms, so the robust first-order estimate stays.
-//!
+//! 1 ms); with drag C = 2 observed 1.3 to 2.6, 1.8e-5 to 1.0e-4 at 1 ms, down
+//! to rapier's f32 resolution (~1e-6) by 0.125 ms. Released at rest 50 cm
+//! above the bed, entering mid-step: within 1.6e-4 at 1 ms
+//! (`tests/drops_from_rest.rs`). A 100 m/s impact at 1 ms (`b v dt / m` = 0.75
+//! in the first step) stops 0.8 % past the exact depth without any reversal.
+
 //! ## Cost
 //!
 //! Only what is needed is evaluated, and every shortcut gives exactly the
@@ -200,8 +209,10 @@ pub struct PluginStats {
     pub bodies_culled: u64,
     /// Evaluations of the law (one per collider and evaluation).
     pub law_evaluations: u64,
-    /// Evaluations of the inertial drag term (two per collider and step when
-    /// drag is on: at the free and at the mid-step velocity).
+    /// Evaluations of the inertial drag term: per collider and step in the
+    /// sand, one for the end-velocity estimate and at least three for the
+    /// impulse over the step (more where a face enters the sand); none while
+    /// the quasi-static term alone holds the body.
     pub drag_evaluations: u64,
     /// Facets that contributed to the quasi-static term.
     pub quasi_static_facets: u64,
@@ -368,7 +379,8 @@ impl GranularForces {
     }
 
     /// The granular wrench applied to a tracked collider in the last step
-    /// (world frame, N and N m about the collider origin).
+    /// (world frame, N and N m about the collider origin at the start of
+    /// that step).
     pub fn collider_wrench(&self, handle: ColliderHandle) -> Option<Wrench> {
         self.index.get(&handle).and_then(|&i| self.tracked[i].last)
     }
@@ -428,6 +440,7 @@ impl GranularForces {
             gravity: g,
             dt,
             ahead,
+            substep: dt / n,
         };
         // Grouped by body once, in `track`.
         let mut groups = std::mem::take(&mut self.groups);
@@ -507,7 +520,12 @@ impl GranularForces {
                     com,
                     speed,
                     spin: w.norm(),
-                    ahead,
+                    // The drag is integrated over the whole step.
+                    ahead: if dynamic && self.split.is_some() {
+                        dt
+                    } else {
+                        ahead
+                    },
                 },
             );
         if culled {
@@ -587,26 +605,30 @@ impl GranularForces {
         }
         std::mem::swap(&mut group.key, &mut scratch.key);
         self.stats.bodies_evaluated += 1;
-        // The pose `ahead` seconds on (see the crate doc): rotate about the
-        // centre of mass, translate with it.
-        let predicted = nalgebra::Translation3::from(v * ahead)
-            * nalgebra::Isometry3::rotation_wrt_point(
-                nalgebra::UnitQuaternion::from_scaled_axis(w * ahead),
-                com,
-            );
-        let com_ahead = com + v * ahead;
         let mut counted = PluginStats::default();
         let tracked = &self.tracked;
-        // The law on every tracked collider of the body for a twist (velocity of
-        // the centre of mass, angular velocity) at the predicted pose; the
-        // per-collider results go to `parts`.
+        // The law on every tracked collider of the body for a twist (velocity
+        // of the centre of mass, angular velocity) at the pose `tau` seconds on
+        // (translated by v tau + accel tau^2 / 2, rotated by w tau about the
+        // centre of mass). Returns the total wrench about the current centre
+        // of mass; the per-collider wrenches, about each collider's current
+        // origin, go to `parts`.
         let mut evaluate_all = |medium: &Medium,
                                 v_com: &Vector3<f64>,
                                 w: &Vector3<f64>,
+                                tau: f64,
+                                accel: &Vector3<f64>,
                                 parts: &mut Vec<Part>|
          -> Option<Wrench> {
             parts.clear();
-            let mut total = Wrench::zero(com_ahead);
+            let shift = v * tau + accel * (0.5 * tau * tau);
+            let moved = nalgebra::Translation3::from(shift)
+                * nalgebra::Isometry3::rotation_wrt_point(
+                    nalgebra::UnitQuaternion::from_scaled_axis(w * tau),
+                    com,
+                );
+            let com_then = com + shift;
+            let mut total = Wrench::zero(com);
             for &i in &group.members {
                 let t = &tracked[i];
                 let Some(collider) = colliders.get(t.collider) else {
@@ -616,12 +638,13 @@ impl GranularForces {
                     .position_wrt_parent()
                     .map(isometry_from_rapier)
                     .unwrap_or_else(nalgebra::Isometry3::identity);
-                let world_from_collider = predicted * world_from_body * body_from_collider;
+                let world_from_collider_now = world_from_body * body_from_collider;
+                let world_from_collider = moved * world_from_collider_now;
                 let origin = Point3::from(world_from_collider.translation.vector);
                 let state = BodyState {
                     world_from_body: world_from_collider,
                     // rapier's linvel is that of the centre of mass.
-                    linear_velocity: v_com + w.cross(&(origin - com_ahead)),
+                    linear_velocity: v_com + w.cross(&(origin - com_then)),
                     angular_velocity: *w,
                 };
                 let e = try_evaluate(medium, &t.facets, &state).ok()?;
@@ -629,33 +652,34 @@ impl GranularForces {
                 if medium.has(Effect::InertialDrag) && medium.drag_density() > 0.0 {
                     counted.drag_evaluations += 1;
                 }
-                total = total + e.wrench;
-                parts.push((i, e.wrench, e.stats));
+                total = total + e.wrench.about(com);
+                let origin_now = Point3::from(world_from_collider_now.translation.vector);
+                parts.push((i, e.wrench.about(origin_now), e.stats));
             }
             Some(total)
         };
         let Scratch { parts, extra, .. } = scratch;
+        let still = Vector3::zeros();
         let evaluated = match (&self.split, dynamic) {
             (Some((quasi, drag)), true) => (|| {
-                // Drag is quadratic in the speed: evaluated at the end-of-step
-                // velocity it would make the step first order. Estimate the end
-                // velocity with the drag at the free twist, then take the drag
-                // at the mid-step twist.
-                let q = evaluate_all(quasi, &v_free, &w, parts)?;
+                // The quasi-static term at the predicted pose (crate doc).
+                let q = evaluate_all(quasi, &v_free, &w, ahead, &still, parts)?;
                 // Drag is dissipative: if the rest of the law already holds
                 // the body, the drag cannot change the outcome (a resting
-                // body costs one evaluation, not three).
-                if q.is_finite() && holds(body, &q.about(com), &v_free, &w, dt) {
+                // body costs one evaluation, not several).
+                if q.is_finite() && holds(body, &q, &v_free, &w, dt) {
                     return Some(q);
                 }
-                let d0 = evaluate_all(drag, &v_free, &w, extra)?;
                 let mass = body.mass() as f64;
                 if mass <= 0.0 {
                     return None;
                 }
-                // Over a step, v' = -(b/m) v^2 takes v to v / (1 + beta) with
-                // beta = b |v| dt / m: the drag impulse shrinks by 1/(1 + beta),
-                // which keeps the estimate right for a fast impact at coarse dt.
+                // The drag at the predicted pose with the free velocity
+                // estimates the end velocity. Over a step, v' = -(b/m) v^2
+                // takes v to v / (1 + beta), beta = b |v| dt / m: the drag
+                // impulse shrinks by 1/(1 + beta), which keeps the estimate
+                // right for a fast impact at coarse dt.
+                let d0 = evaluate_all(drag, &v_free, &w, ahead, &still, extra)?;
                 let speed = v_free.norm();
                 let beta = if speed > 0.0 {
                     d0.force.norm() * dt / (mass * speed)
@@ -666,23 +690,82 @@ impl GranularForces {
                 if v_end.dot(&v_free) < 0.0 {
                     v_end = Vector3::zeros(); // the medium stops it within the step
                 }
-                // Mid-step twist: the direction of the mean velocity with the
-                // geometric mean speed, which makes the drag impulse exact for
-                // pure drag (b v v_end dt) and second order with the rest.
-                let mean = (v + v_end) * 0.5;
-                let v_mid = match mean.try_normalize(0.0) {
-                    Some(dir) => dir * (v.norm() * v_end.norm()).sqrt(),
-                    None => Vector3::zeros(),
+                // Rapier's velocities lag its positions by half a substep
+                // (crate doc): the step takes the velocity from its value at
+                // pose time -h/2 to the one at dt - h/2, so the drag impulse is
+                // integrated over the poses of that interval.
+                let lag = step.substep / 2.0;
+                let tolerance = DRAG_MOMENTUM_TOLERANCE * mass * v.norm().max(g.norm() * dt);
+                // The drag impulse over the step, integrated adaptively in time
+                // (see `integrate_drag`): exact for pure drag, and a face that
+                // enters the sand within the step is caught where it enters.
+                // Where it did enter, the speed profile assumed drag over the
+                // whole step: redo it with the end velocity that impulse gives.
+                let Some(direction) = (v + v_end).try_normalize(0.0) else {
+                    return Some(q);
                 };
-                let d = evaluate_all(drag, &v_mid, &w, extra)?;
-                for (part, more) in parts.iter_mut().zip(extra.iter()) {
-                    part.1 = part.1 + more.1;
+                let accel = (v_end - v) / dt;
+                let samples = integrate_drag(
+                    &SpeedProfile::new(v.norm(), v_end.norm(), dt),
+                    dt,
+                    tolerance,
+                    |tau, speed| {
+                        let mut p = Vec::new();
+                        let d = evaluate_all(
+                            drag,
+                            &(direction * speed),
+                            &w,
+                            tau - lag,
+                            &accel,
+                            &mut p,
+                        )?;
+                        Some((d, p))
+                    },
+                )?;
+                // Where a face entered mid-step, the profile assumed drag over
+                // the whole step: redo the impulse (same samples) with the end
+                // speed it gives, until that settles.
+                let mut result = None;
+                for _ in 0..DRAG_PROFILE_ITERATIONS {
+                    let (impulse, shares) =
+                        samples.impulse(&SpeedProfile::new(v.norm(), v_end.norm(), dt));
+                    let next = v_free + (q.force * dt + impulse.force) / mass;
+                    let next = if next.dot(&v_free) < 0.0 {
+                        Vector3::zeros()
+                    } else {
+                        next
+                    };
+                    let moved = (next - v_end).norm();
+                    v_end = next;
+                    result = Some((impulse, shares));
+                    if !samples.refined() || moved <= 1e-9 * v.norm().max(g.norm() * dt) {
+                        break;
+                    }
+                }
+                let Some((impulse, drag_parts)) = result else {
+                    return Some(q);
+                };
+                for (part, more) in parts.iter_mut().zip(drag_parts.iter()) {
+                    part.1 = part.1
+                        + Wrench {
+                            force: more.1.force / dt,
+                            torque: more.1.torque / dt,
+                            point: part.1.point,
+                        };
                     part.2.drag_facets = more.2.drag_facets;
                     part.2.clipped_facets += more.2.clipped_facets;
                 }
-                Some(q + d)
+                Some(
+                    q + Wrench {
+                        force: impulse.force / dt,
+                        torque: impulse.torque / dt,
+                        point: com,
+                    },
+                )
             })(),
-            _ => evaluate_all(&self.medium, &v_free, &w, parts),
+            (_, true) => evaluate_all(&self.medium, &v_free, &w, ahead, &still, parts),
+            // Kinematic: the law at the current pose and velocity.
+            _ => evaluate_all(&self.medium, &v_free, &w, 0.0, &still, parts),
         };
         self.stats.law_evaluations += counted.law_evaluations;
         self.stats.drag_evaluations += counted.drag_evaluations;
@@ -704,8 +787,7 @@ impl GranularForces {
                 return;
             }
         };
-        // Torque about the (current) centre of mass, where rapier applies it.
-        let total = total.about(com);
+        // The torque is about the (current) centre of mass, where rapier applies it.
         let (scale, applied) = if dynamic {
             resist(body, &total, &v_free, &w, dt)
         } else {
@@ -757,6 +839,202 @@ pub fn staggered_velocity(
 ) -> Vector {
     let h = params.dt / params.num_solver_iterations.max(1) as f32;
     velocity - acceleration * (h / 2.0)
+}
+
+/// The drag impulse over a step is refined until two estimates agree within
+/// this fraction of the step's drag impulse ...
+const DRAG_IMPULSE_TOLERANCE: f64 = 1e-3;
+
+/// ... or of the body's momentum (`m max(|v|, g dt)`), whichever is larger.
+const DRAG_MOMENTUM_TOLERANCE: f64 = 1e-7;
+
+/// How often the drag impulse of a step in which a face enters the sand is
+/// recomputed with the end velocity it gives (the speed profile assumed drag
+/// over the whole step).
+const DRAG_PROFILE_ITERATIONS: usize = 8;
+
+/// How often an interval of the drag integration may be halved (a step is
+/// resolved down to `dt / 2^12` where a face enters the sand).
+const DRAG_MAX_DEPTH: u32 = 12;
+
+/// The speed over a step, from `v0` at its start to `v1` at its end: for a
+/// body slowing down, the profile of pure quadratic drag
+/// `v0 / (1 + s t)`, for which the drag impulse is then exact; for one
+/// speeding up (gravity wins), linear.
+struct SpeedProfile {
+    v0: f64,
+    v1: f64,
+    dt: f64,
+    /// `s` of the hyperbolic profile, 1/s; `None` for the linear one.
+    rate: Option<f64>,
+}
+
+impl SpeedProfile {
+    fn new(v0: f64, v1: f64, dt: f64) -> Self {
+        let rate = (v1 > 0.0 && v1 < v0).then(|| (v0 / v1 - 1.0) / dt);
+        SpeedProfile { v0, v1, dt, rate }
+    }
+
+    /// Speed at time `t` into the step, m/s.
+    fn at(&self, t: f64) -> f64 {
+        match self.rate {
+            Some(s) => self.v0 / (1.0 + s * t),
+            None => self.v0 + (self.v1 - self.v0) * t / self.dt,
+        }
+    }
+
+    /// The integral of the squared speed from `a` to `b`, m^2/s.
+    fn squared_integral(&self, a: f64, b: f64) -> f64 {
+        if self.v1 <= 0.0 {
+            return 0.0; // the medium stops the body within the step
+        }
+        match self.rate {
+            Some(s) => self.v0 * self.v0 / s * (1.0 / (1.0 + s * a) - 1.0 / (1.0 + s * b)),
+            None => {
+                let slope = (self.v1 - self.v0) / self.dt;
+                if slope.abs() * self.dt <= 1e-12 * self.v1 {
+                    self.v0 * self.v0 * (b - a)
+                } else {
+                    let at = |t: f64| self.v0 + slope * t;
+                    (at(b).powi(3) - at(a).powi(3)) / (3.0 * slope)
+                }
+            }
+        }
+    }
+}
+
+/// A drag evaluation at one instant of the step, per squared speed: total
+/// (about the centre of mass) and per collider.
+struct DragSample {
+    tau: f64,
+    total: Wrench,
+    parts: Vec<Part>,
+}
+
+/// Samples the drag per squared speed `D` over `[0, dt]`, adaptively; the
+/// impulse then follows for any speed profile ([`DragSamples::impulse`]).
+///
+/// The drag is `D(t) v(t)^2`, `v(t)` the speed profile and `D` the drag per
+/// squared speed at the pose of time `t` (which `eval(t, speed)` gives at that
+/// speed). Over a panel, `D` is taken linear between its ends and the squared
+/// speed integrated exactly: exact for pure drag, second order where `D` is
+/// smooth. An interval is halved while that estimate and the one from its two
+/// halves differ by more than 1e-3 of the step's drag impulse or `tolerance`
+/// (N s), whichever is larger, both scaled to the interval, so that a flat
+/// face entering the sand mid-step is caught at its crossing time.
+fn integrate_drag(
+    profile: &SpeedProfile,
+    dt: f64,
+    tolerance: f64,
+    mut eval: impl FnMut(f64, f64) -> Option<(Wrench, Vec<Part>)>,
+) -> Option<DragSamples> {
+    let mut sample = |tau: f64| -> Option<DragSample> {
+        // At zero speed the drag per squared speed is taken at the end speed.
+        let speed = match profile.at(tau) {
+            s if s > 0.0 => s,
+            _ => profile.v1.max(profile.v0).max(f64::MIN_POSITIVE.sqrt()),
+        };
+        let (total, parts) = eval(tau, speed)?;
+        let per = 1.0 / (speed * speed);
+        Some(DragSample {
+            tau,
+            total: scaled(&total, per),
+            parts: parts
+                .into_iter()
+                .map(|(i, w, st)| (i, scaled(&w, per), st))
+                .collect(),
+        })
+    };
+    // The impulse of an interval with D linear between its ends.
+    let panel =
+        |a: &DragSample, b: &DragSample| -> f64 { profile.squared_integral(a.tau, b.tau) * 0.5 };
+    let mut samples = vec![sample(0.0)?, sample(dt / 2.0)?, sample(dt)?];
+    // The scale of the step's drag impulse, from the first three samples.
+    let scale = {
+        let (a, m, b) = (&samples[0], &samples[1], &samples[2]);
+        ((a.total.force + m.total.force) * panel(a, m)
+            + (m.total.force + b.total.force) * panel(m, b))
+        .norm()
+    };
+    // (start, middle, end) sample indices and depth.
+    let mut stack = vec![(0usize, 1usize, 2usize, 1u32)];
+    let mut panels = Vec::new();
+    while let Some((ia, im, ib, depth)) = stack.pop() {
+        let (a, m, b) = (&samples[ia], &samples[im], &samples[ib]);
+        let difference = |f: fn(&Wrench) -> Vector3<f64>| {
+            ((f(&a.total) + f(&b.total)) * panel(a, b)
+                - (f(&a.total) + f(&m.total)) * panel(a, m)
+                - (f(&m.total) + f(&b.total)) * panel(m, b))
+            .norm()
+        };
+        let allowed = (tolerance + DRAG_IMPULSE_TOLERANCE * scale) * (b.tau - a.tau) / dt;
+        // Torques are compared as N m s per metre of lever.
+        let converged = difference(|w| w.force) <= allowed && difference(|w| w.torque) <= allowed;
+        if converged || depth >= DRAG_MAX_DEPTH {
+            panels.push((ia, im));
+            panels.push((im, ib));
+            continue;
+        }
+        let (ta, tm, tb) = (a.tau, m.tau, b.tau);
+        let left = sample((ta + tm) / 2.0)?;
+        let right = sample((tm + tb) / 2.0)?;
+        samples.push(left);
+        samples.push(right);
+        let (il, ir) = (samples.len() - 2, samples.len() - 1);
+        stack.push((ia, il, im, depth + 1));
+        stack.push((im, ir, ib, depth + 1));
+    }
+    Some(DragSamples { samples, panels })
+}
+
+/// The drag per squared speed sampled over a step, and the panels (pairs of
+/// sample indices) that cover it.
+struct DragSamples {
+    samples: Vec<DragSample>,
+    panels: Vec<(usize, usize)>,
+}
+
+impl DragSamples {
+    /// Whether the step had to be refined beyond its first three samples.
+    fn refined(&self) -> bool {
+        self.samples.len() > 3
+    }
+
+    /// The impulse over the step for the speed `profile` (N s, N m s about
+    /// the centre of mass) and its per-collider shares.
+    fn impulse(&self, profile: &SpeedProfile) -> (Wrench, Vec<Part>) {
+        let first = &self.samples[0];
+        let mut impulse = Wrench::zero(first.total.point);
+        let mut shares: Vec<Part> = first
+            .parts
+            .iter()
+            .map(|(i, w, st)| (*i, Wrench::zero(w.point), *st))
+            .collect();
+        for &(ia, ib) in &self.panels {
+            let (x, y) = (&self.samples[ia], &self.samples[ib]);
+            let weight = profile.squared_integral(x.tau, y.tau) * 0.5;
+            impulse.force += (x.total.force + y.total.force) * weight;
+            impulse.torque += (x.total.torque + y.total.torque) * weight;
+            for (share, (px, py)) in shares.iter_mut().zip(x.parts.iter().zip(&y.parts)) {
+                share.1.force += (px.1.force + py.1.force) * weight;
+                share.1.torque += (px.1.torque + py.1.torque) * weight;
+            }
+        }
+        if let Some(last) = self.samples.iter().max_by(|a, b| a.tau.total_cmp(&b.tau)) {
+            for (share, p) in shares.iter_mut().zip(&last.parts) {
+                share.2 = p.2;
+            }
+        }
+        (impulse, shares)
+    }
+}
+
+fn scaled(w: &Wrench, factor: f64) -> Wrench {
+    Wrench {
+        force: w.force * factor,
+        torque: w.torque * factor,
+        point: w.point,
+    }
 }
 
 /// One collider's share of an evaluation: index into `tracked`, its wrench
@@ -880,6 +1158,8 @@ struct Step {
     dt: f64,
     /// How far ahead the pose is predicted, s.
     ahead: f64,
+    /// Rapier's substep `dt / num_solver_iterations`, s.
+    substep: f64,
 }
 
 /// World-frame inverse inertia tensor of a body (1/(kg m^2)).

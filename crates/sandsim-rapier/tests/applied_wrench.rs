@@ -71,7 +71,13 @@ fn applied_wrench_is_the_law_at_the_same_state() {
         applied.force,
         expected.force
     );
-    assert!((applied.torque - expected.torque).norm() < 1e-12 * scale * 0.05);
+    // The read-back torque is about the collider origin at the start of the step.
+    let origin_now = (isometry_from_rapier(rb.position())
+        * isometry_from_rapier(co.position_wrt_parent().unwrap()))
+    .translation
+    .vector;
+    let torque_now = expected.torque_about(&nalgebra::Point3::from(origin_now));
+    assert!((applied.torque - torque_now).norm() < 1e-12 * scale * 0.05);
     // Rapier holds it as f32, with the torque moved to the centre of mass.
     let torque_com = expected.torque_about(&nalgebra::Point3::from(com));
     let user_force = vector_from_rapier(rb.user_force());

@@ -1,5 +1,5 @@
 //! The final depth of a drop converges in the time step at the order the crate
-//! documents (2 without drag, 1 with it), measured against the exact solution
+//! documents (2 without drag, at least 1 with it), measured against the exact solution
 //! for the facet mesh itself (the polygon's true area), so that no
 //! tessellation error hides it.
 mod common;
@@ -129,14 +129,17 @@ fn without_drag_the_final_depth_is_second_order_in_dt() {
 }
 
 #[test]
-fn with_drag_the_final_depth_converges_at_first_order() {
-    // The drag is taken at an estimated mid-step velocity that does not model
-    // rapier's half-substep lag (a correction for it broke the 100 m/s impact,
-    // where b v^2 dt / (m v) = 0.75): first order, documented in the crate.
+fn with_drag_the_final_depth_converges() {
+    // The drag impulse is integrated over the step with the pure-drag speed
+    // profile and the half-substep lag (crate doc); the v_end estimate that
+    // sets the profile is the remaining, small, first-order term.
     let m = medium(2.0);
     for h in [0.05, 0.2] {
-        let (_, p) = convergence(&m, h, true, &[1e-3, 5e-4, 2.5e-4, 1.25e-4]);
-        // First order has slope 1; the scatter of the stopping step, hence 0.8.
-        assert!(p > 0.8, "h={h}: order {p}");
+        let (errors, p) = convergence(&m, h, true, &[1e-3, 5e-4, 2.5e-4, 1.25e-4]);
+        // At least first order; the finest points reach rapier's f32
+        // resolution of the depth (~1e-6), which flattens the slope.
+        assert!(p > 1.0, "h={h}: order {p}");
+        // Measured 1.8e-5 and 1.0e-4 at 1 ms.
+        assert!(errors[0] < 2e-4, "h={h}: {errors:?}");
     }
 }

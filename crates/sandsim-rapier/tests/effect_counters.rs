@@ -48,10 +48,11 @@ fn disabled_effects_are_never_evaluated() {
             .with(Effect::TangentialFriction),
     );
     eprintln!("all effects: {all:?}");
-    // Drag at the free and at the mid-step velocity, the rest once: three
-    // evaluations per step, two of them drag.
-    assert_eq!(all.law_evaluations, 600);
-    assert_eq!(all.drag_evaluations, 400);
+    // The rest once per step; the drag at the start of the step for the
+    // end-velocity estimate, then at the start, middle and end of the step
+    // (more where the adaptive integration refines).
+    assert_eq!(all.law_evaluations, 200 + all.drag_evaluations);
+    assert!(all.drag_evaluations >= 800, "{all:?}");
     assert!(all.drag_facets > 0);
     assert!(all.tangential_facets > 0);
 }
