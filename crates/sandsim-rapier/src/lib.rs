@@ -64,7 +64,10 @@
 //! the start to that end speed (linear where the body speeds up), and the
 //! impulse is `integral of D(t) v(t)^2 dt`, with `D` the drag per squared speed
 //! at the pose of time `t`: taken linear between samples, with the squared
-//! speed integrated exactly, which is exact for pure drag. Samples start at
+//! speed integrated exactly, which is exact for pure drag (for a body whose
+//! rotation moves its points by more than 1e-3 of its translation, where the
+//! drag does not scale with the squared speed, the drag at the actual twist is
+//! integrated by the same adaptive trapezoid rule). Samples start at
 //! the beginning, middle and end of the step; an interval is halved while the
 //! estimate from it and from its two halves differ by more than 1e-3 of the
 //! step's drag impulse (or 1e-7 of the body's momentum), so a face that enters the sand mid-step is caught at its
@@ -705,8 +708,24 @@ impl GranularForces {
                     return Some(q);
                 };
                 let accel = (v_end - v) / dt;
+                // How far a point of the body is from the centre of mass, m.
+                let lever = group
+                    .members
+                    .iter()
+                    .filter_map(|&i| {
+                        let t = &tracked[i];
+                        let c = colliders.get(t.collider)?;
+                        let center = world_from_body
+                            * (c.position_wrt_parent()
+                                .map(isometry_from_rapier)
+                                .unwrap_or_else(nalgebra::Isometry3::identity)
+                                * t.facets.center());
+                        Some((center - com).norm() + t.facets.center_radius())
+                    })
+                    .fold(0.0, f64::max);
+                let homogeneous = w.norm() * lever <= 1e-3 * v.norm();
                 let samples = integrate_drag(
-                    &SpeedProfile::new(v.norm(), v_end.norm(), dt),
+                    &SpeedProfile::new(v.norm(), v_end.norm(), dt, homogeneous),
                     dt,
                     tolerance,
                     |tau, speed| {
@@ -727,8 +746,12 @@ impl GranularForces {
                 // speed it gives, until that settles.
                 let mut result = None;
                 for _ in 0..DRAG_PROFILE_ITERATIONS {
-                    let (impulse, shares) =
-                        samples.impulse(&SpeedProfile::new(v.norm(), v_end.norm(), dt));
+                    let (impulse, shares) = samples.impulse(&SpeedProfile::new(
+                        v.norm(),
+                        v_end.norm(),
+                        dt,
+                        homogeneous,
+                    ));
                     let next = v_free + (q.force * dt + impulse.force) / mass;
                     let next = if next.dot(&v_free) < 0.0 {
                         Vector3::zeros()
@@ -865,14 +888,37 @@ struct SpeedProfile {
     v0: f64,
     v1: f64,
     dt: f64,
+    /// Whether the drag scales with the squared speed (the body translates;
+    /// its rotation moves no point by more than 1e-3 of the translation).
+    /// Otherwise the drag is sampled at the actual twist and integrated as is.
+    homogeneous: bool,
     /// `s` of the hyperbolic profile, 1/s; `None` for the linear one.
     rate: Option<f64>,
 }
 
 impl SpeedProfile {
-    fn new(v0: f64, v1: f64, dt: f64) -> Self {
+    fn new(v0: f64, v1: f64, dt: f64, homogeneous: bool) -> Self {
         let rate = (v1 > 0.0 && v1 < v0).then(|| (v0 / v1 - 1.0) / dt);
-        SpeedProfile { v0, v1, dt, rate }
+        SpeedProfile {
+            v0,
+            v1,
+            dt,
+            homogeneous,
+            rate,
+        }
+    }
+
+    /// The weight of a sample over `[a, b]`: the integral of the squared
+    /// speed for a homogeneous drag (samples are per squared speed), else the
+    /// length of the interval, s.
+    fn weight(&self, a: f64, b: f64) -> f64 {
+        if self.homogeneous {
+            self.squared_integral(a, b)
+        } else if self.v1 <= 0.0 {
+            0.0
+        } else {
+            b - a
+        }
     }
 
     /// Speed at time `t` into the step, m/s.
@@ -935,7 +981,11 @@ fn integrate_drag(
             _ => profile.v1.max(profile.v0).max(f64::MIN_POSITIVE.sqrt()),
         };
         let (total, parts) = eval(tau, speed)?;
-        let per = 1.0 / (speed * speed);
+        let per = if profile.homogeneous {
+            1.0 / (speed * speed)
+        } else {
+            1.0
+        };
         Some(DragSample {
             tau,
             total: scaled(&total, per),
@@ -946,8 +996,7 @@ fn integrate_drag(
         })
     };
     // The impulse of an interval with D linear between its ends.
-    let panel =
-        |a: &DragSample, b: &DragSample| -> f64 { profile.squared_integral(a.tau, b.tau) * 0.5 };
+    let panel = |a: &DragSample, b: &DragSample| -> f64 { profile.weight(a.tau, b.tau) * 0.5 };
     let mut samples = vec![sample(0.0)?, sample(dt / 2.0)?, sample(dt)?];
     // The scale of the step's drag impulse, from the first three samples.
     let scale = {
@@ -1012,7 +1061,7 @@ impl DragSamples {
             .collect();
         for &(ia, ib) in &self.panels {
             let (x, y) = (&self.samples[ia], &self.samples[ib]);
-            let weight = profile.squared_integral(x.tau, y.tau) * 0.5;
+            let weight = profile.weight(x.tau, y.tau) * 0.5;
             impulse.force += (x.total.force + y.total.force) * weight;
             impulse.torque += (x.total.torque + y.total.torque) * weight;
             for (share, (px, py)) in shares.iter_mut().zip(x.parts.iter().zip(&y.parts)) {
