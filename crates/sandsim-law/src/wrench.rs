@@ -789,6 +789,63 @@ fn drag(
     let mut clipped = 0;
     let mut poly = [PVtx::default(); 8];
     let rotating = frame.w_norm > 0.0;
+    if !rotating {
+        // Translation: s = n . v is constant over a facet. Whole submerged
+        // leading facets in one branch-free pass the compiler vectorises
+        // (force -C rho A s^2 n at the centroid), then the few straddling
+        // the surface one by one.
+        let (u, h0, v, tol) = (frame.u, frame.h0, frame.v, frame.tol);
+        let (mut f, mut t) = ([0.0f64; 3], [0.0f64; 3]);
+        let mut whole = 0usize;
+        for i in 0..h.area.len() {
+            let zc = h0 - (u.x * h.cx[i] + u.y * h.cy[i] + u.z * h.cz[i]);
+            let sc = h.nx[i] * v.x + h.ny[i] * v.y + h.nz[i] * v.z;
+            let inside = (zc - h.radius[i] >= 0.0) & (sc > tol);
+            let a = if inside { h.area[i] * sc * sc } else { 0.0 };
+            f[0] += h.nx[i] * a;
+            f[1] += h.ny[i] * a;
+            f[2] += h.nz[i] * a;
+            t[0] += h.mx[i] * a;
+            t[1] += h.my[i] * a;
+            t[2] += h.mz[i] * a;
+            whole += inside as usize;
+        }
+        force -= Vector3::new(f[0], f[1], f[2]) * c_rho;
+        torque -= Vector3::new(t[0], t[1], t[2]) * c_rho;
+        used += whole;
+        for i in 0..h.area.len() {
+            let c = Vector3::new(h.cx[i], h.cy[i], h.cz[i]);
+            let zc = frame.depth(&c);
+            let r = h.radius[i];
+            if zc + r <= 0.0 || zc - r >= 0.0 {
+                continue; // above the surface, or whole (done above)
+            }
+            let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
+            if n.dot(&v) <= tol {
+                continue;
+            }
+            let count = facet_region(facets, frame, i, &n, tol, &mut poly);
+            if count < 3 {
+                continue;
+            }
+            clipped += 1;
+            // s is constant: s^2 times the area and first moment of the
+            // submerged polygon (fan triangles).
+            let s2 = n.dot(&v).powi(2);
+            let (mut area, mut moment) = (0.0, Vector3::zeros());
+            let p0 = poly[0].p;
+            for k in 1..count - 1 {
+                let (p1, p2) = (poly[k].p, poly[k + 1].p);
+                let a = 0.5 * (p1 - p0).cross(&(p2 - p0)).dot(&n);
+                area += a;
+                moment += (p0 + p1 + p2) * (a / 3.0);
+            }
+            force -= n * (c_rho * s2 * area);
+            torque -= moment.cross(&n) * (c_rho * s2);
+            used += 1;
+        }
+        return (force, torque, used, clipped);
+    }
     for i in 0..h.area.len() {
         let c = Vector3::new(h.cx[i], h.cy[i], h.cz[i]);
         let zc = frame.depth(&c);

@@ -100,6 +100,9 @@ impl Scene {
     /// The plugin's granular forces for the next step.
     fn apply(&mut self) {
         let world = &mut self.world;
+        // A full evaluation every time: the state is fixed, which the plugin
+        // would otherwise recognise and answer from the last step.
+        self.sand.invalidate();
         self.sand.apply(
             &mut world.bodies,
             &world.colliders,

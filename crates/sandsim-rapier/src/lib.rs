@@ -96,9 +96,10 @@
 //! - a body whose tracked colliders' bounding spheres lie wholly above the
 //!   surface, even after this step's motion, is skipped (the law would give
 //!   exactly zero);
-//! - a body whose pose, twist, step and collider offsets are bit-identical to
-//!   the last step's (at rest in the sand: the hold leaves rapier's state
-//!   unchanged) gets the last wrench again;
+//! - a body whose pose, twist, mass properties, step and collider offsets are
+//!   bit-identical to the last step's (at rest in the sand: the hold leaves
+//!   rapier's state unchanged) gets the last wrench again
+//!   ([`GranularForces::invalidate`] turns this off for one step);
 //! - when the quasi-static term alone already holds a body, the (dissipative)
 //!   drag is not evaluated: it could not change the hold;
 //! - effects the medium does not enable are never evaluated.
@@ -412,6 +413,18 @@ impl GranularForces {
         self.stats
     }
 
+    /// Makes the next [`GranularForces::apply`] evaluate every body, even one
+    /// whose state is bit-identical to the last step's (see the crate doc,
+    /// "Cost"). The plugin notices changes of pose, velocity, mass
+    /// properties, collider offsets, time step and gravity by itself; call
+    /// this after changing anything else it depends on, or to benchmark a
+    /// full evaluation.
+    pub fn invalidate(&mut self) {
+        for g in &mut self.groups {
+            g.key.clear();
+        }
+    }
+
     /// Sets the counters of [`GranularForces::stats`] back to zero.
     pub fn reset_stats(&mut self) {
         self.stats = PluginStats::default();
@@ -572,6 +585,24 @@ impl GranularForces {
             body.angvel().z,
         ];
         scratch.key.extend(f32s.iter().map(|x| x.to_bits() as u64));
+        // The hold and the clamp depend on the mass properties.
+        let mp = body.mass_properties();
+        let i = mp.effective_world_inv_inertia;
+        let inertia = [
+            body.mass(),
+            mp.world_com.x,
+            mp.world_com.y,
+            mp.world_com.z,
+            i.m11,
+            i.m12,
+            i.m13,
+            i.m22,
+            i.m23,
+            i.m33,
+        ];
+        scratch
+            .key
+            .extend(inertia.iter().map(|x| x.to_bits() as u64));
         scratch
             .key
             .extend([dt, ahead, g.x, g.y, g.z].iter().map(|x| x.to_bits()));
