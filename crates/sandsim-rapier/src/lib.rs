@@ -57,37 +57,43 @@
 //!
 //! **Inertial drag** is quadratic in the speed and switches on abruptly when a
 //! flat face enters the sand, so it is integrated over the step rather than
-//! sampled once. The plugin estimates the end-of-step velocity with the drag at
-//! `u_free` (its impulse divided by `1 + b |v| dt / m`, the exact factor for
-//! pure drag, so that a fast impact at coarse `dt` is estimated right). Over
-//! the step the speed then follows the pure-drag profile `v0 / (1 + s t)` from
-//! the start to that end speed (linear where the body speeds up), and the
-//! impulse is `integral of D(t) v(t)^2 dt`, with `D` the drag per squared speed
-//! at the pose of time `t`: taken linear between samples, with the squared
-//! speed integrated exactly, which is exact for pure drag (for a body whose
-//! rotation moves its points by more than 1e-3 of its translation, where the
-//! drag does not scale with the squared speed, the drag at the actual twist is
-//! integrated by the same adaptive trapezoid rule). Samples start at
-//! the beginning, middle and end of the step; an interval is halved while the
-//! estimate from it and from its two halves differ by more than 1e-3 of the
-//! step's drag impulse (or 1e-7 of the body's momentum), so a face that enters the sand mid-step is caught at its
-//! crossing time. Where that happened the profile assumed drag over the whole
-//! step, so the impulse is recomputed with the end velocity it gives. The poses
-//! are those of the interval from `-h/2` to `dt - h/2`: rapier's velocity lags
-//! its position by half a substep (below), and the step carries the velocity
-//! across exactly that interval. The drag is part of `W`, so the hold rule and
-//! the clamp keep a large `b v^2 dt` from reversing the motion. Rapier keeps
-//! user forces and torques between steps (and resets them separately), so
-//! `apply` resets both for the bodies it drives: add your own after it.
+//! sampled once:
+//! 1. the end-of-step velocity is estimated with the drag at `u_free` (its
+//!    impulse divided by `1 + b |v| dt / m`, the exact factor for pure drag);
+//! 2. the drag per squared speed, `D(t)`, is sampled at the poses of the step,
+//!    first at its start, middle and end; an interval is halved while the
+//!    trapezoid estimate over it and the one over its two halves differ by
+//!    more than 1e-3 of the step's drag impulse (or 1e-7 of the body's
+//!    momentum), so a face that enters the sand mid-step is found at its
+//!    crossing time (to `dt / 4096`);
+//! 3. the impulse follows the speed panel by panel: under each panel's mean
+//!    drag the speed decays as under pure drag (`v / (1 + kappa v t)`, whose
+//!    squared speed integrates in closed form), with gravity and the
+//!    quasi-static force along the motion added half before and half after
+//!    (Strang splitting). This is exact for pure drag at any `b v dt / m`,
+//!    and a face that enters mid-step slows the body only from where it
+//!    enters.
+//!
+//! The poses are those of the interval from `-h/2` to `dt - h/2`: rapier's
+//! velocity lags its position by half a substep (below), and the step carries
+//! the velocity across exactly that interval. For a body whose rotation moves
+//! its points by more than 1e-3 of its translation the drag does not scale
+//! with the squared speed; it is then sampled at the actual twist along the
+//! estimated speed profile and integrated by the same adaptive trapezoid rule.
+//! The drag is part of `W`, so the hold rule and the clamp keep a large
+//! `b v^2 dt` from reversing the motion. Rapier keeps user forces and torques
+//! between steps (and resets them separately), so `apply` resets both for the
+//! bodies it drives: add your own after it.
 //!
 //! **Order in `dt`** (final depth of the paper's cylinder dropped into the
 //! bed, against the exact solution for its facet mesh, `tests/dt_order.rs`):
 //! without drag second order (observed 2.5 to 2.7; 1.0e-5 of the depth at
-//! 1 ms); with drag C = 2 observed 1.3 to 2.6, 1.8e-5 to 1.0e-4 at 1 ms, down
-//! to rapier's f32 resolution (~1e-6) by 0.125 ms. Released at rest 50 cm
-//! above the bed, entering mid-step: within 1.6e-4 at 1 ms
-//! (`tests/drops_from_rest.rs`). A 100 m/s impact at 1 ms (`b v dt / m` = 0.75
-//! in the first step) stops 0.8 % past the exact depth without any reversal.
+//! 1 ms); with drag C = 2 observed 1.5 to 2.1, 2e-5 of the depth at 1 ms and
+//! rapier's f32 resolution of the depth (~1e-6) by 0.25 ms. Released at rest
+//! up to 50 cm above the bed, entering mid-step: within 2.8e-5 at 1 ms
+//! (`tests/drops_from_rest.rs`). A 100 m/s impact at 1 ms (`b v dt / m` =
+//! 0.75 in the first step) stops 0.55 % past the exact depth, without any
+//! reversal (`tests/fast_impact.rs`).
 
 //! ## Cost
 //!
@@ -772,32 +778,15 @@ impl GranularForces {
                         Some((d, p))
                     },
                 )?;
-                // Where a face entered mid-step, the profile assumed drag over
-                // the whole step: redo the impulse (same samples) with the end
-                // speed it gives, until that settles.
-                let mut result = None;
-                for _ in 0..DRAG_PROFILE_ITERATIONS {
-                    let (impulse, shares) = samples.impulse(&SpeedProfile::new(
-                        v.norm(),
-                        v_end.norm(),
-                        dt,
-                        homogeneous,
-                    ));
-                    let next = v_free + (q.force * dt + impulse.force) / mass;
-                    let next = if next.dot(&v_free) < 0.0 {
-                        Vector3::zeros()
-                    } else {
-                        next
-                    };
-                    let moved = (next - v_end).norm();
-                    v_end = next;
-                    result = Some((impulse, shares));
-                    if !samples.refined() || moved <= 1e-9 * v.norm().max(g.norm() * dt) {
-                        break;
-                    }
-                }
-                let Some((impulse, drag_parts)) = result else {
-                    return Some(q);
+                // Translating: the speed follows the drag panel by panel
+                // (pure-drag decay under each panel's mean drag, plus gravity
+                // and the quasi-static force along the motion), so a face that
+                // enters mid-step slows the body only from where it enters.
+                let (impulse, drag_parts) = if homogeneous {
+                    let other = (g + q.force / mass).dot(&direction);
+                    samples.impulse_along(v.norm(), other, mass, &direction)
+                } else {
+                    samples.impulse(&SpeedProfile::new(v.norm(), v_end.norm(), dt, false))
                 };
                 for (part, more) in parts.iter_mut().zip(drag_parts.iter()) {
                     part.1 = part.1
@@ -901,11 +890,6 @@ const DRAG_IMPULSE_TOLERANCE: f64 = 1e-3;
 
 /// ... or of the body's momentum (`m max(|v|, g dt)`), whichever is larger.
 const DRAG_MOMENTUM_TOLERANCE: f64 = 1e-7;
-
-/// How often the drag impulse of a step in which a face enters the sand is
-/// recomputed with the end velocity it gives (the speed profile assumed drag
-/// over the whole step).
-const DRAG_PROFILE_ITERATIONS: usize = 8;
 
 /// How often an interval of the drag integration may be halved (a step is
 /// resolved down to `dt / 2^12` where a face enters the sand).
@@ -1075,9 +1059,48 @@ struct DragSamples {
 }
 
 impl DragSamples {
-    /// Whether the step had to be refined beyond its first three samples.
-    fn refined(&self) -> bool {
-        self.samples.len() > 3
+    /// The impulse of a homogeneous (per squared speed) drag over the step
+    /// for a body starting at speed `v0` (m/s) along `direction`, with the
+    /// other accelerations along it summing to `other` (m/s^2): panel by
+    /// panel, the speed decays as under pure drag with the panel's mean drag
+    /// (`v / (1 + kappa v t)`, whose squared speed integrates to
+    /// `v^2 t / (1 + kappa v t)`), then `other` is added.
+    fn impulse_along(
+        &self,
+        v0: f64,
+        other: f64,
+        mass: f64,
+        direction: &Vector3<f64>,
+    ) -> (Wrench, Vec<Part>) {
+        let mut panels = self.panels.clone();
+        panels.sort_by(|a, b| self.samples[a.0].tau.total_cmp(&self.samples[b.0].tau));
+        let first = &self.samples[0];
+        let mut impulse = Wrench::zero(first.total.point);
+        let mut shares: Vec<Part> = first
+            .parts
+            .iter()
+            .map(|(i, w, st)| (*i, Wrench::zero(w.point), *st))
+            .collect();
+        let mut speed = v0;
+        for (ia, ib) in panels {
+            let (x, y) = (&self.samples[ia], &self.samples[ib]);
+            let t = y.tau - x.tau;
+            // Strang splitting: half of `other`, the drag decay, the other half.
+            speed = (speed + other * t / 2.0).max(0.0);
+            let mean = (x.total.force + y.total.force) * 0.5;
+            let kappa = (-mean.dot(direction) / mass).max(0.0);
+            let decay = 1.0 + kappa * speed * t;
+            let weight = 0.5 * speed * speed * t / decay;
+            impulse.force += (x.total.force + y.total.force) * weight;
+            impulse.torque += (x.total.torque + y.total.torque) * weight;
+            for (share, (px, py)) in shares.iter_mut().zip(x.parts.iter().zip(&y.parts)) {
+                share.1.force += (px.1.force + py.1.force) * weight;
+                share.1.torque += (px.1.torque + py.1.torque) * weight;
+                share.2 = py.2;
+            }
+            speed = (speed / decay + other * t / 2.0).max(0.0);
+        }
+        (impulse, shares)
     }
 
     /// The impulse over the step for the speed `profile` (N s, N m s about

@@ -130,16 +130,16 @@ fn without_drag_the_final_depth_is_second_order_in_dt() {
 
 #[test]
 fn with_drag_the_final_depth_converges() {
-    // The drag impulse is integrated over the step with the pure-drag speed
-    // profile and the half-substep lag (crate doc); the v_end estimate that
-    // sets the profile is the remaining, small, first-order term.
+    // The drag impulse is integrated over the step panel by panel with the
+    // half-substep lag (crate doc): observed order 1.5 to 2.1 down to the
+    // f32 floor.
     let m = medium(2.0);
     for h in [0.05, 0.2] {
         let (errors, p) = convergence(&m, h, true, &[1e-3, 5e-4, 2.5e-4, 1.25e-4]);
         // At least first order; the finest points reach rapier's f32
         // resolution of the depth (~1e-6), which flattens the slope.
         assert!(p > 1.0, "h={h}: order {p}");
-        // Measured 1.8e-5 and 1.0e-4 at 1 ms.
-        assert!(errors[0] < 2e-4, "h={h}: {errors:?}");
+        // Measured 2.4e-5 and 2.0e-5 at 1 ms.
+        assert!(errors[0] < 1e-4, "h={h}: {errors:?}");
     }
 }

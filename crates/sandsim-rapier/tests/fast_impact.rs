@@ -44,13 +44,20 @@ fn fast_impact_with_drag_stops_without_reversal() {
     sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))
         .unwrap();
     let mut stopped = false;
+    let mut before = v0;
     for _ in 0..2000 {
         step(&mut world, &mut sand);
         let v = world.bodies[body].linvel();
         assert!(v.is_finite());
         // No reversal: rapier stores the holding force in f32, which leaves a
-        // residual of a few ulps of the g dt it cancels (3.7e-9 m/s seen).
-        assert!(v.z <= 1e-6 * G * dt, "velocity reversed: {v:?}");
+        // residual of a few ulps of the velocity it cancels (1.5e-8 m/s seen
+        // when cancelling 0.1 m/s: 2 ulps).
+        let cancelled = before + G * dt;
+        assert!(
+            v.z <= 1e-6 * cancelled,
+            "velocity reversed: {v:?} after {before} m/s"
+        );
+        before = v.length();
         if v.length() < 1e-6 * G * dt {
             stopped = true;
             break;
