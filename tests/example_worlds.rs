@@ -1,4 +1,4 @@
-//! Every scene in worlds/ loads, every body builds its facet mesh, and the
+//! Every scene under worlds/ loads, every body builds its facet mesh, and the
 //! granular wrench at the initial state is finite.
 use sandsim::scene;
 use sandsim_law::{evaluate, BodyState};
@@ -6,7 +6,8 @@ use sandsim_law::{evaluate, BodyState};
 #[test]
 fn every_world_loads_and_gives_a_finite_wrench() {
     let worlds = sandsim_acceptance::worlds();
-    assert!(!worlds.is_empty());
+    // drop, fluidised, probes and the six of worlds/paper/.
+    assert!(worlds.len() >= 9, "{worlds:?}");
     for path in worlds {
         let s = scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
         assert!(!s.bodies.is_empty(), "{}", path.display());

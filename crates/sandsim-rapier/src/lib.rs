@@ -1,7 +1,9 @@
 //! # sandsim-rapier
 //!
 //! Granular resistive forces (the law of [`sandsim_law`]) for rapier3d 0.36
-//! bodies. Mark the colliders that touch the sand, then call
+//! bodies. Mark the colliders that touch the sand (by handle with
+//! [`GranularForces::track`], or on the builder with [`Granular::granular`]
+//! and then [`GranularForces::track_marked`]), then call
 //! [`GranularForces::apply`] once per step, before rapier's step:
 //!
 //! ```
@@ -381,6 +383,43 @@ impl GranularForces {
             .map(|(i, g)| (g.body, i))
             .collect();
         Ok(())
+    }
+
+    /// Tracks every collider marked with [`Granular::granular`] (or
+    /// [`GRANULAR_TAG`] in its user data) that is not tracked yet, at facet
+    /// edge length `edge_length` (m; `None`: the default of
+    /// [`GranularForces::track`]). Returns how many it added.
+    ///
+    /// ```
+    /// use rapier3d::prelude::*;
+    /// use sandsim_rapier::{Granular, GranularForces};
+    ///
+    /// let mut world = PhysicsWorld::new();
+    /// world.insert(
+    ///     RigidBodyBuilder::dynamic(),
+    ///     ColliderBuilder::ball(0.02).mass(0.3).granular(),
+    /// );
+    /// world.insert(RigidBodyBuilder::dynamic(), ColliderBuilder::ball(0.02)); // not in the sand
+    /// let mut sand = GranularForces::new(sandsim_law::Medium::default());
+    /// assert_eq!(sand.track_marked(&world.colliders, Some(0.002)).unwrap(), 1);
+    /// assert_eq!(sand.track_marked(&world.colliders, Some(0.002)).unwrap(), 0);
+    /// ```
+    pub fn track_marked(
+        &mut self,
+        colliders: &ColliderSet,
+        edge_length: Option<f64>,
+    ) -> Result<usize, PluginError> {
+        let marked: Vec<ColliderHandle> = colliders
+            .iter()
+            .filter(|(h, c)| {
+                c.user_data & GRANULAR_TAG_MASK == GRANULAR_TAG && !self.index.contains_key(h)
+            })
+            .map(|(h, _)| h)
+            .collect();
+        for &h in &marked {
+            self.track(colliders, h, edge_length)?;
+        }
+        Ok(marked.len())
     }
 
     /// The facet mesh of a tracked collider (collider frame).
@@ -1137,6 +1176,25 @@ fn scaled(w: &Wrench, factor: f64) -> Wrench {
         force: w.force * factor,
         torque: w.torque * factor,
         point: w.point,
+    }
+}
+
+/// The mark that [`Granular::granular`] puts in the top 16 bits of a
+/// collider's `user_data` (the low 112 bits stay yours).
+pub const GRANULAR_TAG: u128 = 0x5A4D_u128 << 112;
+const GRANULAR_TAG_MASK: u128 = 0xFFFF_u128 << 112;
+
+/// Marks a collider builder as touching the sand, for
+/// [`GranularForces::track_marked`].
+pub trait Granular {
+    /// This collider interacts with the granular medium.
+    fn granular(self) -> Self;
+}
+
+impl Granular for rapier3d::prelude::ColliderBuilder {
+    fn granular(mut self) -> Self {
+        self.user_data = (self.user_data & !GRANULAR_TAG_MASK) | GRANULAR_TAG;
+        self
     }
 }
 

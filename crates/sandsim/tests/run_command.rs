@@ -100,3 +100,35 @@ fn bare_sandsim_runs_the_built_in_drop_world() {
     assert!(text.contains("written to out/drop/"), "{text}");
     assert!(dir.join("out/drop/depth.svg").exists());
 }
+
+#[test]
+fn near_fluidisation_the_sphere_rests_on_the_bed_floor() {
+    let world = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/fluidised.toml");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_fluidised");
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(&world)
+        .arg("--json")
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let b = &v["bodies"][0];
+    let depth = b["final_depth"].as_f64().unwrap();
+    // On the floor 0.2 m down: rapier lets a resting contact penetrate by up
+    // to its allowed linear error (1 mm by default).
+    assert!((depth - 0.2).abs() < 1e-3, "{b}");
+    // The granular force alone would stop it metres lower: no exact depth above the floor.
+    assert!(b["exact_final_depth"].is_null(), "{b}");
+    assert!(b["time_to_rest"].as_f64().is_some(), "{b}");
+    for x in b["final_position"].as_array().unwrap() {
+        assert!(x.as_f64().unwrap().is_finite());
+    }
+}
