@@ -129,9 +129,18 @@
 //! drag is second order (`tests/dt_order.rs`).
 //!
 //! **Limits.** `u_free` knows gravity only: forces you add after `apply`,
-//! contacts and joint impulses are not in it. For a link of an articulated
-//! body (multibody), `M` is the link's own mass matrix, not the articulated
-//! one, so the clamp is conservative (it may stop a link a little early).
+//! contacts and joint impulses are not in it. For a body pushed or pulled by
+//! them the predicted direction of motion can be wrong: a foot held in the
+//! sand that a joint is lifting is predicted to sink, so for that step the
+//! medium resists a downward motion that does not happen (up to its yield
+//! force, upward, along the actual motion) — energy can enter there, once per
+//! step, bounded by the yield. For a link of an articulated body (multibody),
+//! `M` is the link's own mass matrix, not the articulated one, so the hold
+//! test and the clamp are judged on the link alone. Both matter for robots,
+//! where joint actuation should be part of the prediction (the robots issue).
+//! When the medium holds a body, the per-collider read-back is each collider's
+//! law wrench scaled by the hold's projection onto it; only the body wrench
+//! ([`GranularForces::body_wrench`]) is exactly what rapier receives.
 //! Non-finite states or wrenches are never applied (the body gets no granular
 //! force that step, and [`GranularForces::rejected`] counts it).
 #![warn(missing_docs)]
@@ -428,8 +437,8 @@ impl GranularForces {
     }
 
     /// The granular wrench applied to a tracked collider in the last step
-    /// (world frame, N and N m about the collider origin at the start of
-    /// that step).
+    /// (world frame, N and N m about the collider origin; `point` is where
+    /// that origin was at the start of the step).
     pub fn collider_wrench(&self, handle: ColliderHandle) -> Option<Wrench> {
         self.index.get(&handle).and_then(|&i| self.tracked[i].last)
     }
@@ -556,12 +565,15 @@ impl GranularForces {
         step: &Step,
         scratch: &mut Scratch,
     ) {
-        let (g, dt) = (&step.gravity, step.dt);
+        let dt = step.dt;
         let Some(body) = bodies.get_mut(group.body) else {
             group.last = None;
             return;
         };
         let dynamic = body.is_dynamic();
+        // Rapier applies gravity times the body's gravity scale.
+        let scaled_gravity = step.gravity * body.gravity_scale() as f64;
+        let g = &scaled_gravity;
         // Kinematic bodies: the law at the current pose and velocity.
         let ahead = if dynamic { step.ahead } else { 0.0 };
         let world_from_body = isometry_from_rapier(body.position());
@@ -600,7 +612,9 @@ impl GranularForces {
                     ..EvalStats::default()
                 };
             }
-            if dynamic && group.forced {
+            if dynamic {
+                // The contract: `apply` resets the user forces of the bodies
+                // it drives, in the sand or not.
                 body.reset_forces(false);
                 body.reset_torques(false);
                 group.forced = false;
@@ -648,6 +662,8 @@ impl GranularForces {
         scratch
             .key
             .extend(inertia.iter().map(|x| x.to_bits() as u64));
+        scratch.key.push(body.body_type() as u64);
+        scratch.key.push(body.gravity_scale().to_bits() as u64);
         scratch
             .key
             .extend([dt, ahead, g.x, g.y, g.z].iter().map(|x| x.to_bits()));
@@ -671,14 +687,7 @@ impl GranularForces {
         if let (true, Some(applied)) = (group.key == scratch.key, group.last) {
             self.stats.bodies_reused += 1;
             if dynamic {
-                body.reset_forces(false);
-                body.reset_torques(false);
-                group.forced = false;
-                if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
-                    body.add_force(vector_to_rapier(&applied.force), true);
-                    body.add_torque(vector_to_rapier(&applied.torque), true);
-                    group.forced = true;
-                }
+                group.forced = set_user_wrench(body, &applied);
             }
             return;
         }
@@ -731,9 +740,25 @@ impl GranularForces {
                 if medium.has(Effect::InertialDrag) && medium.drag_density() > 0.0 {
                     counted.drag_evaluations += 1;
                 }
-                total = total + e.wrench.about(com);
+                // Moments about the body-fixed points where they act at the
+                // evaluated pose (the centre of mass and collider origin there),
+                // labelled with those points' current positions.
+                total = total
+                    + Wrench {
+                        force: e.wrench.force,
+                        torque: e.wrench.torque_about(&com_then),
+                        point: com,
+                    };
                 let origin_now = Point3::from(world_from_collider_now.translation.vector);
-                parts.push((i, e.wrench.about(origin_now), e.stats));
+                parts.push((
+                    i,
+                    Wrench {
+                        force: e.wrench.force,
+                        torque: e.wrench.torque_about(&origin),
+                        point: origin_now,
+                    },
+                    e.stats,
+                ));
             }
             Some(total)
         };
@@ -885,16 +910,35 @@ impl GranularForces {
             self.tracked[*i].stats = *stats;
         }
         if dynamic {
-            body.reset_forces(false);
-            body.reset_torques(false);
-            group.forced = false;
-            if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
-                body.add_force(vector_to_rapier(&applied.force), true);
-                body.add_torque(vector_to_rapier(&applied.torque), true);
-                group.forced = true;
+            let f32_force = vector_to_rapier(&applied.force);
+            let f32_torque = vector_to_rapier(&applied.torque);
+            if !(f32_force.is_finite() && f32_torque.is_finite()) {
+                // Finite in f64 but beyond f32: never hand rapier an infinity.
+                self.rejected += 1;
+                body.reset_forces(false);
+                body.reset_torques(false);
+                group.forced = false;
+                group.last = None;
+                group.key.clear();
+                return;
             }
+            group.forced = set_user_wrench(body, &applied);
         }
         group.last = Some(applied);
+    }
+}
+
+/// Replaces the user force and torque of `body` by `applied` (torque about
+/// the centre of mass); returns whether a non-zero wrench was set.
+fn set_user_wrench(body: &mut rapier3d::prelude::RigidBody, applied: &Wrench) -> bool {
+    body.reset_forces(false);
+    body.reset_torques(false);
+    if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
+        body.add_force(vector_to_rapier(&applied.force), true);
+        body.add_torque(vector_to_rapier(&applied.torque), true);
+        true
+    } else {
+        false
     }
 }
 
@@ -968,8 +1012,6 @@ impl SpeedProfile {
     fn weight(&self, a: f64, b: f64) -> f64 {
         if self.homogeneous {
             self.squared_integral(a, b)
-        } else if self.v1 <= 0.0 {
-            0.0
         } else {
             b - a
         }
@@ -1029,9 +1071,10 @@ fn integrate_drag(
     mut eval: impl FnMut(f64, f64) -> Option<(Wrench, Vec<Part>)>,
 ) -> Option<DragSamples> {
     let mut sample = |tau: f64| -> Option<DragSample> {
-        // At zero speed the drag per squared speed is taken at the end speed.
+        // Per squared speed: at zero speed taken at the larger end speed. At
+        // the actual twist otherwise (the rotation drags at any speed).
         let speed = match profile.at(tau) {
-            s if s > 0.0 => s,
+            s if s > 0.0 || !profile.homogeneous => s.max(0.0),
             _ => profile.v1.max(profile.v0).max(f64::MIN_POSITIVE.sqrt()),
         };
         let (total, parts) = eval(tau, speed)?;
@@ -1284,10 +1327,15 @@ struct Motion {
     ahead: f64,
 }
 
-/// The world inertia tensor of `body` times `w` (zero if it cannot be inverted).
+/// The world inertia tensor of `body` times `w` (through a pseudo-inverse of
+/// rapier's inverse inertia; zero if even that fails).
 fn inertia_times(body: &rapier3d::prelude::RigidBody, w: &Vector3<f64>) -> Vector3<f64> {
-    inverse_inertia(body)
-        .try_inverse()
+    // A pseudo-inverse: rapier zeroes the inverse inertia of locked axes,
+    // whose rotation then carries no kinetic energy, while the free axes keep theirs.
+    let inv = inverse_inertia(body);
+    let eps = 1e-12 * inv.norm();
+    inv.pseudo_inverse(eps)
+        .ok()
         .filter(|m| m.iter().all(|x| x.is_finite()))
         .map_or_else(Vector3::zeros, |i| i * w)
 }

@@ -52,7 +52,13 @@ fn run(
         (world, body)
     };
     let v0 = (2.0 * G as f64 * h).sqrt() as f32;
-    world.bodies[body].set_linvel(Vector::new(0.0, 0.0, -v0), true);
+    // Entering at v0: handed to rapier half a substep behind (crate doc).
+    let start = sandsim_rapier::staggered_velocity(
+        Vector::new(0.0, 0.0, -v0),
+        world.gravity,
+        &world.integration_parameters,
+    );
+    world.bodies[body].set_linvel(start, true);
     if let Some(z) = floor {
         let bed = world
             .bodies

@@ -71,15 +71,12 @@ fn applied_wrench_is_the_law_at_the_same_state() {
         applied.force,
         expected.force
     );
-    // The read-back torque is about the collider origin at the start of the step.
-    let origin_now = (isometry_from_rapier(rb.position())
-        * isometry_from_rapier(co.position_wrt_parent().unwrap()))
-    .translation
-    .vector;
-    let torque_now = expected.torque_about(&nalgebra::Point3::from(origin_now));
-    assert!((applied.torque - torque_now).norm() < 1e-12 * scale * 0.05);
-    // Rapier holds it as f32, with the torque moved to the centre of mass.
-    let torque_com = expected.torque_about(&nalgebra::Point3::from(com));
+    // The read-back torque is about the collider origin (the body-fixed point
+    // where it was evaluated).
+    assert!((applied.torque - expected.torque).norm() < 1e-12 * scale * 0.05);
+    // Rapier holds it as f32, with the torque moved to the centre of mass
+    // (where it is at the evaluated pose).
+    let torque_com = expected.torque_about(&nalgebra::Point3::from(com + v * ahead));
     let user_force = vector_from_rapier(rb.user_force());
     let user_torque = vector_from_rapier(rb.user_torque());
     // f32 storage: 1e-6 relative.
@@ -119,4 +116,32 @@ fn user_forces_and_torques_do_not_accumulate_between_steps() {
     // f32 storage: 1e-6 relative.
     assert!((vector_from_rapier(rb.user_force()) - applied.force).norm() < 1e-6 * scale);
     assert!((vector_from_rapier(rb.user_torque()) - applied.torque).norm() < 1e-6 * scale * 0.05);
+}
+
+#[test]
+fn user_forces_are_reset_while_the_body_is_above_the_sand() {
+    // `apply` resets the user forces of every dynamic body it drives, also
+    // when the body is culled above the surface (a robot's swing foot).
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    world.integration_parameters.dt = 1e-3;
+    let (body, collider) = world.insert(
+        RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, 1.0)),
+        ColliderBuilder::ball(0.02).mass(0.3),
+    );
+    let mut sand = GranularForces::new(Medium::default());
+    sand.track(&world.colliders, collider, None).unwrap();
+    for _ in 0..5 {
+        sand.apply(
+            &mut world.bodies,
+            &world.colliders,
+            &world.integration_parameters,
+            world.gravity,
+        );
+        world.bodies[body].add_force(Vector::new(1.0, 0.0, 0.0), true);
+        world.step();
+    }
+    assert_eq!(sand.stats().bodies_culled, 5);
+    // Only the last step's 1 N is left.
+    assert_eq!(world.bodies[body].user_force(), Vector::new(1.0, 0.0, 0.0));
 }

@@ -92,7 +92,8 @@ fn drops_stop_at_the_exact_depth() {
                 let d_sph = drop(ball, RADIUS, m.clone(), v0 as f32, dt);
                 let (e_cyl, e_sph) = ((d_cyl / cyl - 1.0).abs(), (d_sph / sph - 1.0).abs());
                 eprintln!("C={drag} h={h} dt={dt}: cylinder {d_cyl:.5} vs {cyl:.5} ({e_cyl:.1e}), sphere {d_sph:.5} vs {sph:.5} ({e_sph:.1e})");
-                // The bounds (the meshes' own errors are 6.6e-5 and ~4e-4 at R/50).
+                // The bounds. The meshes at R/50 are 6.6e-5 (cylinder)
+                // and 3.5e-4 (sphere) low in force, ~1e-4 in the sphere's depth.
                 assert!(e_cyl < tol, "cylinder C={drag} h={h} dt={dt}: {e_cyl:e}");
                 assert!(e_sph < tol, "sphere C={drag} h={h} dt={dt}: {e_sph:e}");
             }

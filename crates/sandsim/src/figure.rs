@@ -71,9 +71,9 @@ pub const FIGURE3_AIRFLOWS: [f64; 9] = [-1.0, -0.5, 0.0, 0.3, 0.5, 0.7, 0.8, 0.9
 pub const LOWERING_TOLERANCE: f64 = 1e-3;
 
 /// Largest relative error of a simulated final depth against the exact one:
-/// the drop tests hold 5e-3 at dt = 1 ms at the finest mesh; the impact
-/// sphere's facets at R/25 add up to 1.4e-3.
-pub const IMPACT_TOLERANCE: f64 = 1e-2;
+/// the bound for drops at dt = 1 ms (measured: 5.3e-4 at worst, the
+/// impact sphere's facets at R/25 being 1.4e-3 low in force).
+pub const IMPACT_TOLERANCE: f64 = 5e-3;
 
 /// What a figure produced.
 pub struct FigureReport {

@@ -40,12 +40,23 @@ pub fn xy_plot(
             y1 = y1.max(y);
         }
     }
-    if x0.is_nan() || x1.is_nan() || x0 >= x1 {
-        x1 = x0 + 1.0;
-    }
-    if y0.is_nan() || y1.is_nan() || y0 >= y1 {
-        y1 = y0 + 1.0;
-    }
+    // Axes from 0 (or below) to a little past the data; a unit range when
+    // there is no finite point (plotters loops forever on infinite ranges).
+    let axis = |lo: f64, hi: f64, pad: f64| -> (f64, f64) {
+        if !(lo.is_finite() && hi.is_finite()) {
+            return (0.0, 1.0);
+        }
+        let lo = lo.min(0.0);
+        let hi = hi.max(lo);
+        let hi = hi + pad * (hi - lo);
+        if hi > lo {
+            (lo, hi)
+        } else {
+            (lo, lo + 1.0)
+        }
+    };
+    let (x0, x1) = axis(x0, x1, 0.02);
+    let (y0, y1) = axis(y0, y1, 0.04);
     let root = SVGBackend::new(path, (900, 640)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
     let draw = |root: &DrawingArea<SVGBackend, plotters::coord::Shift>| -> Result<(), String> {
@@ -55,9 +66,8 @@ pub fn xy_plot(
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(72);
-        let pad = 0.04 * (y1 - y0);
         let mut chart = builder
-            .build_cartesian_2d(x0.min(0.0)..x1 * 1.02, y0.min(0.0)..y1 + pad)
+            .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
@@ -119,4 +129,33 @@ where
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_and_one_sided_series_still_plot() {
+        let dir = std::env::temp_dir().join(format!("sandsim_plot_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cases: [Vec<(f64, f64)>; 4] = [
+            vec![],
+            vec![(f64::NAN, 1.0), (1.0, f64::INFINITY)],
+            vec![(-0.2, -0.1), (-0.1, -0.3)],
+            vec![(0.5, 2.0)],
+        ];
+        for (i, points) in cases.into_iter().enumerate() {
+            let path = dir.join(format!("case{i}.svg"));
+            let series = [Series {
+                label: "s".into(),
+                points,
+                markers: false,
+                color: 0,
+            }];
+            xy_plot(&path, "t", "x", "y", &series).unwrap();
+            assert!(std::fs::read_to_string(&path).unwrap().contains("<svg"));
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -28,9 +28,9 @@ use crate::cli::Failure;
 use crate::plot::{xy_plot, Series};
 use crate::scene::{Body, Motion, Scene, Shape};
 
-/// A body is at rest when its centre of mass moves slower than this, and no
-/// point of it moves faster through its rotation, m/s (the acceptance bound
-/// of DESIGN.md §2 for rest).
+/// A body is at rest when no point of it moves faster than this (its
+/// origin's speed plus its angular speed times its reach), m/s (the
+/// acceptance bound of DESIGN.md §2 for rest).
 pub const REST_SPEED: f64 = 1e-6;
 
 /// At most this many samples per body are kept for the CSV files and plots
@@ -241,6 +241,9 @@ pub fn simulate_with(
         s.velocity = body.velocity;
         s.force_depth = s.depth;
         l.last_depth = s.depth;
+        if s.velocity.norm() + s.angular_velocity.norm() * l.reach < REST_SPEED {
+            l.rest_since = Some(0.0);
+        }
         l.run.samples.push(s);
         l.run.max_depth = s.depth;
     }
@@ -270,7 +273,8 @@ pub fn simulate_with(
             }
             l.run.max_depth = l.run.max_depth.max(s.depth);
             l.run.max_force = l.run.max_force.max(s.force.norm());
-            let speed = s.velocity.norm().max(s.angular_velocity.norm() * l.reach);
+            // No point faster than the origin's speed plus |w| times the reach.
+            let speed = s.velocity.norm() + s.angular_velocity.norm() * l.reach;
             if speed < REST_SPEED {
                 l.rest_since.get_or_insert(time);
             } else {
@@ -537,6 +541,23 @@ fn sample(
     }
 }
 
+/// File names for the bodies: their names' letters, digits, `-` and `_`
+/// (others become `_`), with the body's index appended where two would clash.
+fn file_stems(bodies: &[BodyRun]) -> Vec<String> {
+    let plain: Vec<String> = bodies.iter().map(|b| file_stem(&b.name)).collect();
+    plain
+        .iter()
+        .enumerate()
+        .map(|(i, stem)| {
+            if plain.iter().filter(|s| *s == stem).count() > 1 {
+                format!("{stem}_{i}")
+            } else {
+                stem.clone()
+            }
+        })
+        .collect()
+}
+
 /// A file name made of the body name's letters, digits, `-` and `_`.
 fn file_stem(name: &str) -> String {
     name.chars()
@@ -562,8 +583,9 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
     )
     .with_context(|| format!("cannot write {}", summary.display()))?;
     written.push(summary);
+    let stems = file_stems(&result.bodies);
     for (i, b) in result.bodies.iter().enumerate() {
-        let path = out.join(format!("{}.csv", file_stem(&b.name)));
+        let path = out.join(format!("{}.csv", stems[i]));
         let mut text = String::from(
             "time_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,depth_m,fx_n,fy_n,fz_n,tx_n_m,ty_n_m,tz_n_m,force_depth_m\n",
         );
@@ -582,7 +604,7 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
         }
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
         written.push(path);
-        let force_path = out.join(format!("force_{}.svg", file_stem(&b.name)));
+        let force_path = out.join(format!("force_{}.svg", stems[i]));
         let mut series = vec![Series {
             label: format!("{}: granular force (vertical)", b.name),
             // In the sand only: above it the force is zero.

@@ -254,6 +254,14 @@ pub struct Scene {
     pub bodies: Vec<Body>,
 }
 
+/// Smallest and largest time step of a scene, s (rapier steps in f32: below
+/// 1e-6 s the step itself loses precision).
+pub const TIMESTEP_MIN: f64 = 1e-6;
+/// Largest time step, s.
+pub const TIMESTEP_MAX: f64 = 1.0;
+/// Most steps a scene may ask for.
+pub const STEPS_MAX: f64 = 1e9;
+
 /// Reads and validates a scene file.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path).map_err(|e| SceneError {
@@ -453,8 +461,30 @@ fn simulation(raw: Option<RawSimulation>, fail: Fail) -> Result<Simulation, Scen
         gravity: None,
     });
     let timestep = positive(fail, "simulation.timestep", raw.timestep.unwrap_or(0.001))?;
+    if !(TIMESTEP_MIN..=TIMESTEP_MAX).contains(&timestep) {
+        return Err(fail(
+            "simulation.timestep".into(),
+            format!("must be between {TIMESTEP_MIN} and {TIMESTEP_MAX} s, got {timestep}"),
+        ));
+    }
     let duration = positive(fail, "simulation.duration", raw.duration.unwrap_or(1.0))?;
+    if duration / timestep > STEPS_MAX {
+        return Err(fail(
+            "simulation.duration".into(),
+            format!(
+                "{duration} s at a timestep of {timestep} s is {:.3e} steps, more than {STEPS_MAX:e}",
+                duration / timestep
+            ),
+        ));
+    }
     let gravity = vec3(fail, "simulation.gravity", raw.gravity, [0.0, 0.0, -9.81])?;
+    at_most(
+        fail,
+        "simulation.gravity",
+        gravity.norm(),
+        1e3,
+        "a gravity (m/s^2)",
+    )?;
     if gravity.x != 0.0 || gravity.y != 0.0 || gravity.z >= 0.0 {
         return Err(fail(
             "simulation.gravity".into(),
@@ -555,6 +585,33 @@ fn medium(raw: Option<RawMedium>, g: f64, fail: Fail) -> Result<(Medium, Option<
         medium.surface(),
         COORDINATE_MAX,
         "a height (m)",
+    )?;
+    // Physical ranges, far beyond any granular medium: they keep every force
+    // of a scene within f32, which rapier stores.
+    let p = medium.params();
+    at_most(fail, "medium.alpha", p.alpha, 1e4, "alpha")?;
+    at_most(
+        fail,
+        "medium.friction",
+        p.friction,
+        1e2,
+        "a friction coefficient",
+    )?;
+    at_most(fail, "medium.density", p.density, 1e5, "a density (kg/m^3)")?;
+    at_most(
+        fail,
+        "medium.airflow",
+        p.airflow,
+        1e3,
+        "an airflow ratio U/Uc",
+    )?;
+    at_most(fail, "medium.drag", p.drag, 1e4, "a drag coefficient")?;
+    at_most(
+        fail,
+        "medium.wall_friction",
+        p.wall_friction,
+        1e2,
+        "a wall friction coefficient",
     )?;
     let floor = match raw.floor {
         None => None,

@@ -457,3 +457,25 @@ fn run_needs_the_mass_of_a_dynamic_body() {
     );
     assert!(!dir.join("out").exists(), "outputs were written");
 }
+
+#[test]
+fn timestep_out_of_range() {
+    let scene = format!("[simulation]\ntimestep = 1e-50\n{SPHERE}");
+    rejects("timestep_tiny", &scene, &[], "simulation.timestep");
+    let scene = format!("[simulation]\ntimestep = 5.0\n{SPHERE}");
+    rejects("timestep_huge", &scene, &[], "simulation.timestep");
+}
+
+#[test]
+fn too_many_steps() {
+    let scene = format!("[simulation]\ntimestep = 1e-6\nduration = 1e6\n{SPHERE}");
+    rejects("too_many_steps", &scene, &[], "simulation.duration");
+}
+
+#[test]
+fn medium_value_beyond_any_granular_medium() {
+    let scene = format!("[medium]\ndensity = 1e30\n{SPHERE}");
+    rejects("density_huge", &scene, &[], "medium.density");
+    let scene = format!("[medium]\nairflow = -1e300\n{SPHERE}");
+    rejects("airflow_huge_downflow", &scene, &[], "medium.airflow");
+}

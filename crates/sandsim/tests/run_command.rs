@@ -132,3 +132,42 @@ fn near_fluidisation_the_sphere_rests_on_the_bed_floor() {
         assert!(x.as_f64().unwrap().is_finite());
     }
 }
+
+#[test]
+fn a_body_that_never_reaches_the_sand_still_gets_its_outputs() {
+    // A tilted box held above the surface (kinematic, at rest): its force
+    // plot has no point in the sand and no closed form.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_above");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = dir.join("above.toml");
+    std::fs::write(
+        &world,
+        "[simulation]\nduration = 0.01\n[[bodies]]\nname = \"lid\"\nshape = \"box\"\nsize = [0.1, 0.1, 0.01]\nmotion = \"kinematic\"\nposition = [0.0, 0.0, 0.5]\norientation_rpy_deg = [10.0, 0.0, 0.0]\n",
+    )
+    .unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(&world)
+        .arg("--json")
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let b = &v["bodies"][0];
+    assert!(b["final_depth"].as_f64().unwrap() < -0.4, "{b}");
+    assert_eq!(b["max_force"].as_f64().unwrap(), 0.0);
+    assert_eq!(
+        b["time_to_rest"].as_f64(),
+        Some(0.0),
+        "at rest from the start"
+    );
+    assert!(dir.join("out/force_lid.svg").exists());
+}
