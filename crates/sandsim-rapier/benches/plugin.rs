@@ -42,6 +42,9 @@ const DT: f32 = 1e-3;
 const G: f32 = 9.81;
 /// Spheres above the sand in the culling case.
 const ABOVE: usize = 99;
+/// Facet edges, m: R/50 (the default resolution) and R/5 (a small foot).
+const FINE: f64 = RADIUS as f64 / 50.0;
+const COARSE: f64 = RADIUS as f64 / 5.0;
 
 /// A world, the plugin tracking all its spheres, and their initial states.
 struct Scene {
@@ -53,7 +56,7 @@ struct Scene {
 impl Scene {
     /// The sphere in the sand at `velocity`, plus `above` spheres with the same
     /// velocity on a 10 x 10 grid (0.1 m apart) 1 m above the surface.
-    fn new(medium: Medium, velocity: Vector, above: usize) -> Scene {
+    fn new(medium: Medium, velocity: Vector, above: usize, edge: f64) -> Scene {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, 0.0, -G);
         world.integration_parameters.dt = DT;
@@ -71,7 +74,7 @@ impl Scene {
                     .linvel(velocity),
                 ColliderBuilder::ball(RADIUS).mass(MASS),
             );
-            sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))
+            sand.track(&world.colliders, collider, Some(edge))
                 .expect("track");
             let b = &world.bodies[body];
             initial.push((body, *b.position(), b.linvel()));
@@ -192,6 +195,9 @@ struct Scenes {
     one: Scene,
     /// The same plus 99 spheres above the surface.
     hundred: Scene,
+    /// Both at edge R/5 (about 1k facets, a small robot foot).
+    one_small: Scene,
+    hundred_small: Scene,
     /// The sphere alone, oblique, in each medium of [`media`].
     effects: Vec<(&'static str, Scene)>,
 }
@@ -199,18 +205,26 @@ struct Scenes {
 impl Scenes {
     fn new() -> Scenes {
         Scenes {
-            one: Scene::new(Medium::default(), descending(), 0),
-            hundred: Scene::new(Medium::default(), descending(), ABOVE),
+            one: Scene::new(Medium::default(), descending(), 0, FINE),
+            hundred: Scene::new(Medium::default(), descending(), ABOVE, FINE),
+            one_small: Scene::new(Medium::default(), descending(), 0, COARSE),
+            hundred_small: Scene::new(Medium::default(), descending(), ABOVE, COARSE),
             effects: media()
                 .into_iter()
-                .map(|(name, medium)| (name, Scene::new(medium, oblique(), 0)))
+                .map(|(name, medium)| (name, Scene::new(medium, oblique(), 0, FINE)))
                 .collect(),
         }
     }
 }
 
 fn culling(c: &mut Criterion, scenes: &mut Scenes) {
-    let Scenes { one, hundred, .. } = scenes;
+    let Scenes {
+        one,
+        hundred,
+        one_small,
+        hundred_small,
+        ..
+    } = scenes;
     let mut group = c.benchmark_group("culling");
     group.bench_function("apply/1_body", |b| {
         b.iter_custom(|iters| one.time_applies(iters))
@@ -223,6 +237,12 @@ fn culling(c: &mut Criterion, scenes: &mut Scenes) {
     });
     group.bench_function("full_step/100_bodies", |b| {
         b.iter_custom(|iters| hundred.time_steps(iters))
+    });
+    group.bench_function("apply/1_small_body", |b| {
+        b.iter_custom(|iters| one_small.time_applies(iters))
+    });
+    group.bench_function("apply/100_small_bodies", |b| {
+        b.iter_custom(|iters| hundred_small.time_applies(iters))
     });
     group.finish();
 }
@@ -286,8 +306,38 @@ fn report(scenes: &mut Scenes) {
     let Scenes {
         one,
         hundred,
+        one_small,
+        hundred_small,
         effects,
     } = scenes;
+    let small_facets = one_small
+        .sand
+        .facets(
+            one_small
+                .world
+                .colliders
+                .iter()
+                .next()
+                .expect("a collider")
+                .0,
+        )
+        .map_or(0, |f| f.len());
+    let (small, t_small) = ratios(
+        &mut [
+            Box::new(|n| one_small.time_applies(n)),
+            Box::new(|n| hundred_small.time_applies(n)),
+        ],
+        rounds,
+        batch,
+    );
+    let (small_step, t_small_step) = ratios(
+        &mut [
+            Box::new(|n| one_small.time_steps(n)),
+            Box::new(|n| hundred_small.time_steps(n)),
+        ],
+        rounds,
+        batch,
+    );
     let (apply, t_apply) = ratios(
         &mut [
             Box::new(|n| one.time_applies(n)),
@@ -331,6 +381,14 @@ fn report(scenes: &mut Scenes) {
         step[1],
         t_apply * 1e6,
         t_step * 1e6,
+    );
+    println!(
+        "culling, {small_facets}-facet spheres: apply 100 bodies / 1 body = {:.2}; full step = {:.2} \
+         (1 body: apply {:.1} us, full step {:.1} us)",
+        small[1],
+        small_step[1],
+        t_small * 1e6,
+        t_small_step * 1e6,
     );
     println!(
         "effects (apply, 1 body, oblique): +inertial_drag / quasi_static = {:.2}; \

@@ -190,6 +190,9 @@ struct Tracked {
     collider: ColliderHandle,
     body: RigidBodyHandle,
     facets: FacetMesh,
+    /// Centre and radius of the facets' bounding sphere, collider frame, m,
+    /// in f32 for the quick culling test.
+    sphere: (Vector, f32),
     /// Applied wrench of the last step (world frame, torque about the collider origin).
     last: Option<Wrench>,
     stats: EvalStats,
@@ -208,6 +211,9 @@ struct Group {
     /// The bits of everything the last evaluation depended on (empty if the
     /// last step did not evaluate the body).
     key: Vec<u64>,
+    /// Whether the body was culled in the last step (its colliders' read-back
+    /// is then already the zero wrench).
+    culled: bool,
 }
 
 /// Cumulative counters of what [`GranularForces::apply`] did, since the
@@ -352,9 +358,14 @@ impl GranularForces {
             collider: handle,
             source: ShapeError::Mesh(e),
         })?;
+        let center = facets.center();
         let entry = Tracked {
             collider: handle,
             body,
+            sphere: (
+                Vector::new(center.x as f32, center.y as f32, center.z as f32),
+                facets.center_radius() as f32,
+            ),
             facets,
             last: None,
             stats: EvalStats::default(),
@@ -382,6 +393,7 @@ impl GranularForces {
                     last: None,
                     forced: forced.contains(&t.body),
                     key: Vec::new(),
+                    culled: false,
                 }),
             }
         }
@@ -449,7 +461,8 @@ impl GranularForces {
     }
 
     /// The total granular wrench applied to a body in the last step
-    /// (world frame, N and N m about its centre of mass).
+    /// (world frame, N and N m about its centre of mass; zero while the body
+    /// is above the sand, with `point` where it left it).
     pub fn body_wrench(&self, handle: RigidBodyHandle) -> Option<Wrench> {
         self.group_index
             .get(&handle)
@@ -557,6 +570,108 @@ impl GranularForces {
         })
     }
 
+    /// The quick culling test, in rapier's f32: every tracked collider's
+    /// bounding sphere lies above the surface, with a margin for the rounding,
+    /// at any pose up to `horizon` seconds on. Conservative: where it says
+    /// yes, the exact test would too.
+    fn surely_above(
+        &self,
+        colliders: &ColliderSet,
+        members: &[usize],
+        body: &rapier3d::prelude::RigidBody,
+        step: &Step,
+        horizon: f64,
+    ) -> bool {
+        let surface = self.medium.params().surface as f32;
+        let pose = body.position();
+        let com = body.mass_properties().world_com;
+        let v = body.linvel();
+        let g = vector_to_rapier(&step.gravity) * body.gravity_scale();
+        let speed = v.length().max((v + g * step.dt as f32).length());
+        let spin = body.angvel().length();
+        let horizon = horizon as f32;
+        if !(speed.is_finite() && spin.is_finite()) {
+            return false;
+        }
+        // Plain scalars: glam's vector temporaries stalled on store forwarding here.
+        let rotate = |q: &rapier3d::math::Rotation, p: [f32; 3]| -> [f32; 3] {
+            // p + 2 w (u x p) + 2 u x (u x p), u the vector part of q.
+            let (w, u) = (q.w, [q.x, q.y, q.z]);
+            let t = [
+                2.0 * (u[1] * p[2] - u[2] * p[1]),
+                2.0 * (u[2] * p[0] - u[0] * p[2]),
+                2.0 * (u[0] * p[1] - u[1] * p[0]),
+            ];
+            [
+                p[0] + w * t[0] + (u[1] * t[2] - u[2] * t[1]),
+                p[1] + w * t[1] + (u[2] * t[0] - u[0] * t[2]),
+                p[2] + w * t[2] + (u[0] * t[1] - u[1] * t[0]),
+            ]
+        };
+        let transform = |pose: &rapier3d::math::Pose, p: [f32; 3]| -> [f32; 3] {
+            let r = rotate(&pose.rotation, p);
+            [
+                r[0] + pose.translation.x,
+                r[1] + pose.translation.y,
+                r[2] + pose.translation.z,
+            ]
+        };
+        let (cx, cy, cz) = (com.x, com.y, com.z);
+        members.iter().all(|&i| {
+            let t = &self.tracked[i];
+            let Some(collider) = colliders.get(t.collider) else {
+                return true;
+            };
+            let (local, radius) = t.sphere;
+            let local = [local.x, local.y, local.z];
+            let in_body = match collider.position_wrt_parent() {
+                Some(offset) => transform(offset, local),
+                None => local,
+            };
+            let c = transform(pose, in_body);
+            let lever = ((c[0] - cx).powi(2) + (c[1] - cy).powi(2) + (c[2] - cz).powi(2)).sqrt();
+            let travel = horizon * (speed + spin * (lever + radius));
+            // f32 rounding of the poses and of these sums, generously.
+            let size = c[0].abs().max(c[1].abs()).max(c[2].abs());
+            let margin = 1e-5 * (size + radius + surface.abs()) + 1e-9;
+            c[2] - radius - travel - margin > surface
+        })
+    }
+
+    /// A body wholly above the sand this step: zero wrench, nothing evaluated;
+    /// the user forces of `body` (given if it has any) are reset.
+    fn cull(
+        &mut self,
+        group: &mut Group,
+        com: Vector,
+        body: Option<&mut rapier3d::prelude::RigidBody>,
+    ) {
+        self.stats.bodies_culled += 1;
+        let com = Point3::from(vector_from_rapier(com));
+        if !group.culled {
+            // Newly culled: zero the read-back, which stays zero while culled.
+            for &i in &group.members {
+                let t = &mut self.tracked[i];
+                t.last = Some(Wrench::zero(com));
+                t.stats = EvalStats {
+                    facets: t.facets.len(),
+                    culled: true,
+                    ..EvalStats::default()
+                };
+            }
+            group.last = Some(Wrench::zero(com));
+            group.culled = true;
+        }
+        // The contract: `apply` resets the user forces of the dynamic bodies
+        // it drives, in the sand or not.
+        if let Some(body) = body {
+            body.reset_forces(false);
+            body.reset_torques(false);
+        }
+        group.forced = false;
+        group.key.clear();
+    }
+
     fn apply_body(
         &mut self,
         bodies: &mut RigidBodySet,
@@ -566,11 +681,37 @@ impl GranularForces {
         scratch: &mut Scratch,
     ) {
         let dt = step.dt;
-        let Some(body) = bodies.get_mut(group.body) else {
+        // Read-only first: rapier's `get_mut` marks a body as modified, which
+        // costs rapier work in its step; a body above the sand is only looked at.
+        let Some(body) = bodies.get(group.body) else {
             group.last = None;
             return;
         };
         let dynamic = body.is_dynamic();
+        // The drag is integrated over the whole step.
+        let horizon = match (dynamic, self.split.is_some()) {
+            (true, true) => dt,
+            (true, false) => step.ahead,
+            (false, _) => 0.0,
+        };
+        if self.surely_above(colliders, &group.members, body, step, horizon) {
+            let forced = dynamic
+                && (body.user_force() != Vector::ZERO || body.user_torque() != Vector::ZERO);
+            let com = body.mass_properties().world_com;
+            self.cull(
+                group,
+                com,
+                if forced {
+                    bodies.get_mut(group.body)
+                } else {
+                    None
+                },
+            );
+            return;
+        }
+        let Some(body) = bodies.get_mut(group.body) else {
+            return;
+        };
         // Rapier applies gravity times the body's gravity scale.
         let scaled_gravity = step.gravity * body.gravity_scale() as f64;
         let g = &scaled_gravity;
@@ -593,36 +734,15 @@ impl GranularForces {
                     com,
                     speed,
                     spin: w.norm(),
-                    // The drag is integrated over the whole step.
-                    ahead: if dynamic && self.split.is_some() {
-                        dt
-                    } else {
-                        ahead
-                    },
+                    ahead: horizon,
                 },
             );
         if culled {
-            self.stats.bodies_culled += 1;
-            for &i in &group.members {
-                let t = &mut self.tracked[i];
-                t.last = Some(Wrench::zero(com));
-                t.stats = EvalStats {
-                    facets: t.facets.len(),
-                    culled: true,
-                    ..EvalStats::default()
-                };
-            }
-            if dynamic {
-                // The contract: `apply` resets the user forces of the bodies
-                // it drives, in the sand or not.
-                body.reset_forces(false);
-                body.reset_torques(false);
-                group.forced = false;
-            }
-            group.last = Some(Wrench::zero(com));
-            group.key.clear();
+            let com = body.mass_properties().world_com;
+            self.cull(group, com, dynamic.then_some(body));
             return;
         }
+        group.culled = false;
         // Bit-identical inputs give a bit-identical result: a body at rest in
         // the sand (rapier leaves its pose and twist unchanged) reuses the last
         // step's wrench without evaluating the law.
