@@ -6,24 +6,8 @@ mod common;
 use common::*;
 use rapier3d::prelude::*;
 use sandsim_law::impact::LinearImpact;
-use sandsim_law::{Effect, Effects, Medium, MediumParams};
+use sandsim_law::Medium;
 use sandsim_rapier::GranularForces;
-
-fn medium(airflow: f64, drag: f64) -> Medium {
-    let effects = if drag > 0.0 {
-        Effects::quasi_static().with(Effect::InertialDrag)
-    } else {
-        Effects::quasi_static()
-    };
-    MediumParams {
-        airflow,
-        drag,
-        effects,
-        ..MediumParams::default()
-    }
-    .validate()
-    .unwrap()
-}
 
 /// Drops the shared cylinder, or a sphere of the same radius if `ball`, from
 /// `h` (m, lowest point above the surface: entry speed sqrt(2 g h)) into
@@ -93,7 +77,7 @@ fn run(
 #[test]
 fn nearly_fluidised_bed_stops_the_cylinder_at_the_exact_depth() {
     for drag in [0.0, 2.0] {
-        let m = medium(0.95, drag);
+        let m = beads(0.95, drag);
         let b = m.drag_density() * std::f64::consts::PI * (RADIUS as f64).powi(2);
         for h in [0.0, 0.05] {
             let exact =
@@ -114,7 +98,7 @@ fn nearly_fluidised_bed_stops_the_cylinder_at_the_exact_depth() {
 #[test]
 fn at_the_fluidisation_limit_a_sphere_rests_on_the_bed_floor() {
     let floor = -0.2f32;
-    let m = medium(0.999, 0.0);
+    let m = beads(0.999, 0.0);
     // The granular force alone could not hold the sphere above
     // m g / (K' pi R^2) + R/3 = 6.7 m (K' = K (1 - 0.999)): far below the floor.
     let k = Medium::default().pressure_gradient()

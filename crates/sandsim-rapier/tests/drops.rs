@@ -7,23 +7,8 @@ mod common;
 use common::*;
 use rapier3d::prelude::*;
 use sandsim_law::impact::{LinearImpact, SphereDrag, SphereImpact};
-use sandsim_law::{Effect, Effects, Medium, MediumParams};
+use sandsim_law::Medium;
 use sandsim_rapier::{staggered_velocity, GranularForces};
-
-fn medium(drag: f64) -> Medium {
-    let effects = if drag > 0.0 {
-        Effects::quasi_static().with(Effect::InertialDrag)
-    } else {
-        Effects::quasi_static()
-    };
-    MediumParams {
-        drag,
-        effects,
-        ..MediumParams::default()
-    }
-    .validate()
-    .unwrap()
-}
 
 /// Drops `collider` (on a body whose lowest point starts at the surface) with
 /// entry speed `v0` (handed to rapier half a substep behind, see the crate doc); returns the depth of the lowest point when it stops.
@@ -59,7 +44,7 @@ fn drops_stop_at_the_exact_depth() {
     let k = Medium::default().pressure_gradient();
     let sphere_mass = 0.07f32;
     for drag in [0.0, 2.0] {
-        let m = medium(drag);
+        let m = beads(0.0, drag);
         let c_rho = m.drag_density();
         for h in [0.0f64, 0.05, 0.2, 0.5] {
             let v0 = (2.0 * G as f64 * h).sqrt();

@@ -7,24 +7,12 @@ mod common;
 
 use common::*;
 use sandsim_law::impact::LinearImpact;
-use sandsim_law::{Effect, Effects, MediumParams};
 use sandsim_rapier::GranularForces;
 
 #[test]
 fn released_above_the_bed_it_stops_at_the_exact_depth() {
     for drag in [0.0, 2.0] {
-        let effects = if drag > 0.0 {
-            Effects::quasi_static().with(Effect::InertialDrag)
-        } else {
-            Effects::quasi_static()
-        };
-        let medium = MediumParams {
-            drag,
-            effects,
-            ..MediumParams::default()
-        }
-        .validate()
-        .unwrap();
+        let medium = beads(0.0, drag);
         for h in [0.05f64, 0.2, 0.5] {
             for (dt, bound) in [(1e-3f32, 5e-3), (1e-4, 5e-4)] {
                 let (mut world, body, _) = cylinder_world(-h as f32, dt);
@@ -32,15 +20,7 @@ fn released_above_the_bed_it_stops_at_the_exact_depth() {
                 let collider = world.bodies[body].colliders()[0];
                 sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))
                     .unwrap();
-                // The bottom face faces -y in parry's cylinder frame.
-                let facets = sand.facets(collider).unwrap();
-                let area: f64 = (0..facets.len())
-                    .filter(|&i| facets.normal(i).y < -1.0 + 1e-12)
-                    .map(|i| {
-                        let [a, b, c] = facets.facet(i);
-                        (b - a).cross(&(c - a)).norm() / 2.0
-                    })
-                    .sum();
+                let area = bottom_area(sand.facets(collider).unwrap());
                 let exact = LinearImpact::from_drop_height(
                     MASS as f64,
                     G as f64,

@@ -7,22 +7,8 @@ mod common;
 use common::*;
 use rapier3d::prelude::Vector;
 use sandsim_law::impact::LinearImpact;
-use sandsim_law::{Effect, Effects, Medium, MediumParams};
+use sandsim_law::Medium;
 use sandsim_rapier::{staggered_velocity, GranularForces};
-
-/// Area of the cylinder mesh's bottom face (facets facing -z), m^2.
-fn bottom_area(sand: &GranularForces, world: &rapier3d::prelude::PhysicsWorld) -> f64 {
-    let collider = world.colliders.iter().next().unwrap().0;
-    let facets = sand.facets(collider).unwrap();
-    // The collider frame has parry's y axis: the bottom face faces -y there.
-    (0..facets.len())
-        .filter(|&i| facets.normal(i).y < -1.0 + 1e-12)
-        .map(|i| {
-            let [a, b, c] = facets.facet(i);
-            (b - a).cross(&(c - a)).norm() / 2.0
-        })
-        .sum()
-}
 
 /// Final depth of the shared cylinder dropped from `h` at `dt` into `medium`,
 /// and the exact depth for its mesh.
@@ -42,7 +28,7 @@ fn drop(medium: &Medium, h: f64, dt: f32, staggered: bool) -> (f64, f64) {
     let collider = world.colliders.iter().next().unwrap().0;
     sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))
         .unwrap();
-    let area = bottom_area(&sand, &world);
+    let area = bottom_area(sand.facets(collider).unwrap());
     let exact = LinearImpact::new(
         MASS as f64,
         G as f64,
@@ -75,21 +61,6 @@ fn order(points: &[(f64, f64)]) -> f64 {
     num / den
 }
 
-fn medium(drag: f64) -> Medium {
-    let effects = if drag > 0.0 {
-        Effects::quasi_static().with(Effect::InertialDrag)
-    } else {
-        Effects::quasi_static()
-    };
-    MediumParams {
-        drag,
-        effects,
-        ..MediumParams::default()
-    }
-    .validate()
-    .unwrap()
-}
-
 /// Errors of the final depth at each `dt`, printed, and their observed order.
 fn convergence(medium: &Medium, h: f64, staggered: bool, dts: &[f32]) -> (Vec<f64>, f64) {
     let mut points = Vec::new();
@@ -111,7 +82,7 @@ fn convergence(medium: &Medium, h: f64, staggered: bool, dts: &[f32]) -> (Vec<f6
 
 #[test]
 fn without_drag_the_final_depth_is_second_order_in_dt() {
-    let m = medium(0.0);
+    let m = beads(0.0, 0.0);
     for h in [0.05, 0.2] {
         let (staggered, p) = convergence(&m, h, true, &[8e-3, 4e-3, 2e-3, 1e-3]);
         // A clean O(dt^2) error has slope 2; the stopping step scatters single
@@ -133,7 +104,7 @@ fn with_drag_the_final_depth_converges() {
     // The drag impulse is integrated over the step panel by panel with the
     // half-substep lag (crate doc): observed order 1.5 to 2.1 down to the
     // f32 floor.
-    let m = medium(2.0);
+    let m = beads(0.0, 2.0);
     for h in [0.05, 0.2] {
         let (errors, p) = convergence(&m, h, true, &[1e-3, 5e-4, 2.5e-4, 1.25e-4]);
         // At least first order; the finest points reach rapier's f32

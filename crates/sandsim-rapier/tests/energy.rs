@@ -5,7 +5,6 @@ mod common;
 
 use common::*;
 use rapier3d::prelude::*;
-use sandsim_law::{Effect, Effects, MediumParams};
 use sandsim_rapier::GranularForces;
 
 fn energy(world: &PhysicsWorld, body: RigidBodyHandle) -> f64 {
@@ -25,18 +24,7 @@ fn energy(world: &PhysicsWorld, body: RigidBodyHandle) -> f64 {
 #[test]
 fn tilted_spinning_intruders_only_lose_energy() {
     for drag in [0.0, 2.0] {
-        let effects = if drag > 0.0 {
-            Effects::quasi_static().with(Effect::InertialDrag)
-        } else {
-            Effects::quasi_static()
-        };
-        let medium = MediumParams {
-            drag,
-            effects,
-            ..MediumParams::default()
-        }
-        .validate()
-        .unwrap();
+        let medium = beads(0.0, drag);
         for (shape, spin) in [
             (
                 ColliderBuilder::cylinder(HALF_HEIGHT, RADIUS).mass(MASS),

@@ -12,18 +12,7 @@ use sandsim_rapier::GranularForces;
 fn resting_bodies_reuse_their_wrench_and_skip_the_drag() {
     for drag in [0.0, 2.0] {
         let (mut world, body, _) = cylinder_world(0.0, 1e-3);
-        let effects = if drag > 0.0 {
-            Effects::quasi_static().with(Effect::InertialDrag)
-        } else {
-            Effects::quasi_static()
-        };
-        let medium = MediumParams {
-            drag,
-            effects,
-            ..MediumParams::default()
-        }
-        .validate()
-        .unwrap();
+        let medium = beads(0.0, drag);
         let mut sand = GranularForces::new(medium);
         let collider = world.bodies[body].colliders()[0];
         sand.track(&world.colliders, collider, Some(RADIUS as f64 / 50.0))

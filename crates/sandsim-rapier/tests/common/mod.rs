@@ -4,7 +4,7 @@
 use std::f32::consts::FRAC_PI_2;
 
 use rapier3d::prelude::*;
-use sandsim_law::Medium;
+use sandsim_law::{Effect, Effects, FacetMesh, Medium, MediumParams};
 use sandsim_rapier::GranularForces;
 
 /// Radius of the flat cylinder, m.
@@ -54,4 +54,34 @@ pub fn step(world: &mut PhysicsWorld, sand: &mut GranularForces) {
         world.gravity,
     );
     world.step();
+}
+
+/// The paper's glass beads at air up-flow `airflow` (U/Uc), with inertial
+/// drag of coefficient `drag` (C) switched on if `drag > 0`.
+pub fn beads(airflow: f64, drag: f64) -> Medium {
+    let effects = if drag > 0.0 {
+        Effects::quasi_static().with(Effect::InertialDrag)
+    } else {
+        Effects::quasi_static()
+    };
+    MediumParams {
+        airflow,
+        drag,
+        effects,
+        ..MediumParams::default()
+    }
+    .validate()
+    .unwrap()
+}
+
+/// Area of a tracked cylinder mesh's bottom face, m^2 (it faces -y in
+/// parry's cylinder frame): the exact solution for the mesh itself uses it.
+pub fn bottom_area(facets: &FacetMesh) -> f64 {
+    (0..facets.len())
+        .filter(|&i| facets.normal(i).y < -1.0 + 1e-12)
+        .map(|i| {
+            let [a, b, c] = facets.facet(i);
+            (b - a).cross(&(c - a)).norm() / 2.0
+        })
+        .sum()
 }
