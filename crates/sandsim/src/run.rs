@@ -2,8 +2,8 @@
 //! [`sandsim_rapier`], its summary (DESIGN.md §4), CSV trajectories and plots.
 //!
 //! Each body becomes one rapier body with one collider of its shape (a mesh
-//! body collides through the convex hull of its mesh, which also gives its
-//! mass properties); the granular force is computed on the body's own facet
+//! body collides through the convex hull of its mesh; its mass properties are
+//! those of the mesh itself at uniform density); the granular force is computed on the body's own facet
 //! mesh, the one `sandsim force` uses. A `floor` in the medium becomes a fixed
 //! slab whose top is at that height. Dynamic bodies start with the scene's
 //! velocity handed to rapier half a substep behind
@@ -16,7 +16,9 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use nalgebra::{Point3, Vector3};
-use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, Vector};
+use rapier3d::prelude::{
+    ColliderBuilder, MassProperties, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, Vector,
+};
 use sandsim_law::analytic::Intruder;
 use sandsim_law::impact::{LinearImpact, SphereDrag, SphereImpact};
 use sandsim_law::{Effect, FacetMesh, Law, Medium};
@@ -199,30 +201,7 @@ pub fn simulate_with(
     mut observe: impl FnMut(&GranularForces),
 ) -> Result<RunResult, Failure> {
     let dt = scene.simulation.timestep;
-    let gravity = scene.simulation.gravity;
-    let mut world = PhysicsWorld::new();
-    world.gravity = vector_to_rapier(&gravity);
-    world.integration_parameters.dt = dt as f32;
-    if let Some(floor) = scene.floor {
-        // A slab 2 m thick and 2 km wide whose top is the floor.
-        let bed = world
-            .bodies
-            .insert(RigidBodyBuilder::fixed().translation(Vector::new(
-                0.0,
-                0.0,
-                (floor - 1.0) as f32,
-            )));
-        world.colliders.insert_with_parent(
-            ColliderBuilder::cuboid(1e3, 1e3, 1.0),
-            bed,
-            &mut world.bodies,
-        );
-    }
-    let mut sand = GranularForces::new(scene.medium.clone());
-    let mut live = Vec::with_capacity(scene.bodies.len());
-    for body in &scene.bodies {
-        live.push(insert(scene, body, &mut world, &mut sand)?);
-    }
+    let (mut world, mut sand, mut live) = build(scene)?;
     let steps = (scene.simulation.duration / dt).round().max(1.0) as usize;
     let stride = steps.div_ceil(MAX_SAMPLES).max(1);
     let surface = scene.medium.surface();
@@ -308,6 +287,54 @@ pub fn simulate_with(
     })
 }
 
+/// A scene as a rapier world: z-up gravity, the scene's time step, the bed
+/// floor if any, and one tracked body per scene body.
+pub struct SceneWorld {
+    /// The rapier world.
+    pub world: PhysicsWorld,
+    /// The plugin, tracking every body's collider.
+    pub sand: GranularForces,
+    /// The rapier body of each scene body, in scene order.
+    pub bodies: Vec<RigidBodyHandle>,
+}
+
+/// Builds the rapier world of `scene` (as `sandsim run` steps it).
+pub fn scene_world(scene: &Scene) -> Result<SceneWorld, Failure> {
+    let (world, sand, live) = build(scene)?;
+    Ok(SceneWorld {
+        world,
+        sand,
+        bodies: live.iter().map(|l| l.handle).collect(),
+    })
+}
+
+fn build(scene: &Scene) -> Result<(PhysicsWorld, GranularForces, Vec<Live>), Failure> {
+    let mut world = PhysicsWorld::new();
+    world.gravity = vector_to_rapier(&scene.simulation.gravity);
+    world.integration_parameters.dt = scene.simulation.timestep as f32;
+    if let Some(floor) = scene.floor {
+        // A slab 2 m thick and 2 km wide whose top is the floor.
+        let bed = world
+            .bodies
+            .insert(RigidBodyBuilder::fixed().translation(Vector::new(
+                0.0,
+                0.0,
+                (floor - 1.0) as f32,
+            )));
+        world.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(1e3, 1e3, 1.0),
+            bed,
+            &mut world.bodies,
+        );
+    }
+    let mut sand = GranularForces::new(scene.medium.clone());
+    let mut live = Vec::with_capacity(scene.bodies.len());
+    for body in &scene.bodies {
+        live.push(insert(scene, body, &mut world, &mut sand)?);
+    }
+    Ok((world, sand, live))
+}
+
 /// The rapier body and collider of a scene body, tracked by the plugin.
 fn insert(
     scene: &Scene,
@@ -355,16 +382,30 @@ fn insert(
                 .iter()
                 .map(|p| vector_to_rapier(&p.coords))
                 .collect();
-            ColliderBuilder::convex_hull(&points).ok_or_else(|| {
+            let hull = ColliderBuilder::convex_hull(&points).ok_or_else(|| {
                 body.error(
                     &scene.file,
                     "mesh",
                     "its convex hull is degenerate (flat or too few points)".into(),
                 )
-            })?
+            })?;
+            // Mass properties of the mesh itself (uniform density), not of
+            // its hull: parry integrates the closed, outward-wound facets.
+            let corners: Vec<Vector> = (0..facets.len())
+                .flat_map(|i| facets.facet(i))
+                .map(|p| vector_to_rapier(&p.coords))
+                .collect();
+            let triangles: Vec<[u32; 3]> = (0..facets.len() as u32)
+                .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+                .collect();
+            let density = (mass / facets.volume()) as f32;
+            hull.mass_properties(MassProperties::from_trimesh(density, &corners, &triangles))
         }
-    }
-    .mass(mass as f32);
+    };
+    let collider = match body.shape {
+        Shape::Mesh { .. } => collider,
+        _ => collider.mass(mass as f32),
+    };
     let rotation = body.world_from_body.rotation.scaled_axis();
     let builder = if kinematic {
         RigidBodyBuilder::kinematic_velocity_based()
