@@ -59,8 +59,11 @@ fn tilted_spinning_intruders_only_lose_energy() {
                 // Resolution of this check: rapier's substepped integration changes the
                 // discrete energy of even a free body by m g^2 dt^2 (c - 1/2) per step
                 // (c = 5/8 for 4 substeps), so a step can show rises of that order that no
-                // force caused; a real injection (e.g. torques left to accumulate) is far larger.
-                let resolution = MASS as f64 * (G as f64).powi(2) * 1e-6;
+                // force caused; 1 % above it, plus 1e-8 J for the f32 state (E ~ 0.04 J).
+                let n_sub = world.integration_parameters.num_solver_iterations as f64;
+                let c = (n_sub + 1.0) / (2.0 * n_sub);
+                let resolution =
+                    1.01 * MASS as f64 * (G as f64).powi(2) * 1e-6 * (c - 0.5) + 1e-8;
                 assert!(
                     e <= previous + resolution,
                     "C={drag} step {n}: energy rose from {previous} to {e} J"
