@@ -62,8 +62,7 @@ fn tilted_spinning_intruders_only_lose_energy() {
                 // force caused; 1 % above it, plus 1e-8 J for the f32 state (E ~ 0.04 J).
                 let n_sub = world.integration_parameters.num_solver_iterations as f64;
                 let c = (n_sub + 1.0) / (2.0 * n_sub);
-                let resolution =
-                    1.01 * MASS as f64 * (G as f64).powi(2) * 1e-6 * (c - 0.5) + 1e-8;
+                let resolution = 1.01 * MASS as f64 * (G as f64).powi(2) * 1e-6 * (c - 0.5) + 1e-8;
                 assert!(
                     e <= previous + resolution,
                     "C={drag} step {n}: energy rose from {previous} to {e} J"

@@ -1,0 +1,462 @@
+//! # sandsim-urdf
+//!
+//! Robots on sand, from their URDF. [`describe`] reads a robot description
+//! and checks everything the upstream loader (rapier3d-urdf) would skip
+//! silently, before anything is simulated:
+//!
+//! - every mesh a link references exists and can be read (`package://`
+//!   paths are resolved against the given package folders, e.g. `robots/`,
+//!   and the URDF's own folder);
+//! - every number is finite;
+//! - every `feet` pattern (a regular expression matched against whole link
+//!   names) matches at least one link, and every foot link has collision
+//!   geometry.
+//!
+//! Each foot's collision geometry becomes closed triangle meshes in the
+//! link frame (m), ready for the granular law: boxes, cylinders (URDF's
+//! axis is z, as sandsim's), spheres and capsules are generated at the
+//! requested facet edge, meshes (STL, OBJ) loaded and scaled.
+//!
+//! ```
+//! use std::path::Path;
+//! let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
+//! let urdf = robots.join("probes/probe_leg.urdf");
+//! let robot = sandsim_urdf::describe(&urdf, &["foot".to_string()], &[robots], None).unwrap();
+//! assert_eq!(robot.feet.len(), 1);
+//! assert_eq!(robot.feet[0].link, "foot");
+//! ```
+//!
+//! Errors name the URDF file and the link (or pattern) at fault; the robot is
+//! never built with missing parts.
+#![warn(missing_docs)]
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use regex::Regex;
+use sandsim_law::{MeshError, TriMesh};
+
+pub use rapier3d_urdf::urdf_rs;
+use urdf_rs::Geometry;
+
+/// What is wrong with a robot description.
+#[derive(Debug, thiserror::Error)]
+pub enum UrdfError {
+    /// The URDF file cannot be read.
+    #[error("{file}: cannot read: {message}")]
+    Read {
+        /// The URDF file.
+        file: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// The URDF file is not valid URDF.
+    #[error("{file}: not a valid URDF: {message}")]
+    Parse {
+        /// The URDF file.
+        file: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A number of the description is not finite, or a size is not positive.
+    #[error("{file}: {place}: {message}")]
+    BadValue {
+        /// The URDF file.
+        file: PathBuf,
+        /// Where, e.g. `link "foot" collision[0] origin`.
+        place: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `package://` mesh whose package is in none of the package folders.
+    #[error("{file}: link {link:?}: mesh {uri:?}: not found (looked for {tried})")]
+    PackageNotFound {
+        /// The URDF file.
+        file: PathBuf,
+        /// The link that references it.
+        link: String,
+        /// The reference as written.
+        uri: String,
+        /// The paths tried, comma-separated.
+        tried: String,
+    },
+    /// A mesh file that does not exist.
+    #[error("{file}: link {link:?}: mesh file {path} does not exist")]
+    MeshMissing {
+        /// The URDF file.
+        file: PathBuf,
+        /// The link that references it.
+        link: String,
+        /// The resolved path.
+        path: PathBuf,
+    },
+    /// A mesh file that cannot be read or used.
+    #[error("{file}: link {link:?}: mesh file {path}: {message}")]
+    MeshUnreadable {
+        /// The URDF file.
+        file: PathBuf,
+        /// The link that references it.
+        link: String,
+        /// The resolved path.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// A `feet` pattern that is not a valid regular expression.
+    #[error("feet pattern {pattern:?}: {message}")]
+    BadPattern {
+        /// The pattern.
+        pattern: String,
+        /// The regex compiler's message.
+        message: String,
+    },
+    /// A `feet` pattern that matches no link.
+    #[error("{file}: feet pattern {pattern:?} matches no link (links: {links})")]
+    NoMatch {
+        /// The URDF file.
+        file: PathBuf,
+        /// The pattern.
+        pattern: String,
+        /// The robot's link names, comma-separated.
+        links: String,
+    },
+    /// A foot link without collision geometry.
+    #[error("{file}: foot link {link:?} has no <collision> geometry: the sand would not feel it")]
+    FootWithoutCollision {
+        /// The URDF file.
+        file: PathBuf,
+        /// The link.
+        link: String,
+    },
+}
+
+/// A foot: a link that interacts with the sand.
+#[derive(Clone, Debug)]
+pub struct Foot {
+    /// Link name.
+    pub link: String,
+    /// Index of the link in [`RobotDescription::robot`]'s links.
+    pub link_index: usize,
+    /// One closed mesh per collision element, in the link frame, m.
+    pub parts: Vec<TriMesh>,
+}
+
+/// A checked robot description.
+#[derive(Clone, Debug)]
+pub struct RobotDescription {
+    /// The URDF file.
+    pub urdf: PathBuf,
+    /// The parsed description, with every mesh filename replaced by the
+    /// resolved path of the file.
+    pub robot: urdf_rs::Robot,
+    /// The links that touch the sand, in link order.
+    pub feet: Vec<Foot>,
+}
+
+/// Reads and checks the URDF file `urdf`; `feet` are regular expressions
+/// matched against whole link names; `package://NAME/...` meshes are looked
+/// for in each of `packages` (as `DIR/NAME/...`), then beside the URDF's
+/// folder. Foot primitives are faceted at edge length `edge` (m; default 1/50
+/// of each primitive's size).
+pub fn describe(
+    urdf: &Path,
+    feet: &[String],
+    packages: &[PathBuf],
+    edge: Option<f64>,
+) -> Result<RobotDescription, UrdfError> {
+    let file = urdf.to_path_buf();
+    let text = std::fs::read_to_string(urdf).map_err(|e| UrdfError::Read {
+        file: file.clone(),
+        message: e.to_string(),
+    })?;
+    let mut robot = urdf_rs::read_from_string(&text).map_err(|e| UrdfError::Parse {
+        file: file.clone(),
+        message: e.to_string(),
+    })?;
+    check_values(&file, &robot)?;
+    let folder = urdf.parent().unwrap_or(Path::new(".")).to_path_buf();
+    // Resolve and check every mesh reference, visual and collision.
+    for link in &mut robot.links {
+        let name = link.name.clone();
+        let geometries = link
+            .visual
+            .iter_mut()
+            .map(|v| &mut v.geometry)
+            .chain(link.collision.iter_mut().map(|c| &mut c.geometry));
+        for geometry in geometries {
+            if let Geometry::Mesh { filename, .. } = geometry {
+                let path = resolve(&file, &name, filename, &folder, packages)?;
+                if !path.is_file() {
+                    return Err(UrdfError::MeshMissing {
+                        file: file.clone(),
+                        link: name.clone(),
+                        path,
+                    });
+                }
+                *filename = path.to_string_lossy().into_owned();
+            }
+        }
+    }
+    let foot_links = match_feet(&file, &robot, feet)?;
+    let mut out = Vec::new();
+    for index in foot_links {
+        let link = &robot.links[index];
+        if link.collision.is_empty() {
+            return Err(UrdfError::FootWithoutCollision {
+                file: file.clone(),
+                link: link.name.clone(),
+            });
+        }
+        let mut parts = Vec::new();
+        for collision in &link.collision {
+            let mesh = geometry_mesh(&file, &link.name, &collision.geometry, edge)?;
+            parts.push(mesh.transformed(&pose(&collision.origin)));
+        }
+        out.push(Foot {
+            link: link.name.clone(),
+            link_index: index,
+            parts,
+        });
+    }
+    Ok(RobotDescription {
+        urdf: file,
+        robot,
+        feet: out,
+    })
+}
+
+/// The pose of a URDF origin: translation `xyz`, then roll, pitch, yaw about
+/// the fixed x, y, z axes.
+pub fn pose(origin: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = origin.xyz.0;
+    let [r, p, w] = origin.rpy.0;
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, p, w),
+    )
+}
+
+/// Indices of the links matched by any of `patterns` (whole names); every
+/// pattern must match at least one link.
+fn match_feet(
+    file: &Path,
+    robot: &urdf_rs::Robot,
+    patterns: &[String],
+) -> Result<Vec<usize>, UrdfError> {
+    let mut found = vec![false; robot.links.len()];
+    for pattern in patterns {
+        let re = Regex::new(&format!("^(?:{pattern})$")).map_err(|e| UrdfError::BadPattern {
+            pattern: pattern.clone(),
+            message: e.to_string(),
+        })?;
+        let mut any = false;
+        for (i, link) in robot.links.iter().enumerate() {
+            if re.is_match(&link.name) {
+                found[i] = true;
+                any = true;
+            }
+        }
+        if !any {
+            let links: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+            return Err(UrdfError::NoMatch {
+                file: file.to_path_buf(),
+                pattern: pattern.clone(),
+                links: links.join(", "),
+            });
+        }
+    }
+    Ok((0..robot.links.len()).filter(|&i| found[i]).collect())
+}
+
+/// The file a mesh reference points to.
+fn resolve(
+    file: &Path,
+    link: &str,
+    uri: &str,
+    folder: &Path,
+    packages: &[PathBuf],
+) -> Result<PathBuf, UrdfError> {
+    if let Some(rest) = uri.strip_prefix("package://") {
+        let (package, inner) = rest.split_once('/').unwrap_or((rest, ""));
+        let mut tried = Vec::new();
+        for dir in packages {
+            tried.push(dir.join(package).join(inner));
+        }
+        // The URDF's folder, when it is the package itself or one of its folders.
+        if let Some(parent) = folder.parent() {
+            tried.push(parent.join(package).join(inner));
+        }
+        tried.push(folder.join(inner));
+        return tried.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+            UrdfError::PackageNotFound {
+                file: file.to_path_buf(),
+                link: link.to_string(),
+                uri: uri.to_string(),
+                tried: tried
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            }
+        });
+    }
+    let path = Path::new(uri.strip_prefix("file://").unwrap_or(uri));
+    Ok(if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        folder.join(path)
+    })
+}
+
+/// The closed mesh of a collision geometry in its own frame, m.
+fn geometry_mesh(
+    file: &Path,
+    link: &str,
+    geometry: &Geometry,
+    edge: Option<f64>,
+) -> Result<TriMesh, UrdfError> {
+    let bad = |e: MeshError| UrdfError::BadValue {
+        file: file.to_path_buf(),
+        place: format!("link {link:?} collision geometry"),
+        message: e.to_string(),
+    };
+    let at = |size: f64| edge.unwrap_or(size / 50.0);
+    match geometry {
+        Geometry::Box { size } => {
+            let s = Vector3::from(size.0);
+            TriMesh::cuboid(s, at(s.max())).map_err(bad)
+        }
+        Geometry::Cylinder { radius, length } => {
+            TriMesh::cylinder(*radius, *length, at(*radius)).map_err(bad)
+        }
+        Geometry::Sphere { radius } => TriMesh::sphere(*radius, at(*radius)).map_err(bad),
+        Geometry::Capsule { radius, length } => {
+            let capsule = rapier3d::geometry::Capsule::new_z((length / 2.0) as f32, *radius as f32);
+            sandsim_rapier::shapes::shape_mesh(&capsule, at(*radius)).map_err(|e| {
+                UrdfError::BadValue {
+                    file: file.to_path_buf(),
+                    place: format!("link {link:?} collision capsule"),
+                    message: e.to_string(),
+                }
+            })
+        }
+        Geometry::Mesh { filename, scale } => {
+            let path = PathBuf::from(filename);
+            let unreadable = |message: String| UrdfError::MeshUnreadable {
+                file: file.to_path_buf(),
+                link: link.to_string(),
+                path: path.clone(),
+                message,
+            };
+            let ext = path
+                .extension()
+                .map(|e| e.to_string_lossy().to_lowercase())
+                .unwrap_or_default();
+            if ext == "dae" {
+                return Err(unreadable(
+                    "COLLADA (.dae) is not supported for the feet; export the collision mesh as STL or OBJ".into(),
+                ));
+            }
+            let mesh = TriMesh::load(&path).map_err(|e| unreadable(e.to_string()))?;
+            Ok(match scale {
+                Some(s) => scaled(&mesh, Vector3::from(s.0)),
+                None => mesh,
+            })
+        }
+    }
+}
+
+/// `mesh` scaled by `s` along x, y, z (a mirroring scale keeps the mesh
+/// outward-wound).
+fn scaled(mesh: &TriMesh, s: Vector3<f64>) -> TriMesh {
+    let mirror = s.x * s.y * s.z < 0.0;
+    TriMesh {
+        vertices: mesh
+            .vertices
+            .iter()
+            .map(|p| nalgebra::Point3::new(p.x * s.x, p.y * s.y, p.z * s.z))
+            .collect(),
+        triangles: mesh
+            .triangles
+            .iter()
+            .map(|&[a, b, c]| if mirror { [a, c, b] } else { [a, b, c] })
+            .collect(),
+    }
+}
+
+/// Every number finite, every size and mass positive.
+fn check_values(file: &Path, robot: &urdf_rs::Robot) -> Result<(), UrdfError> {
+    let fail = |place: String, message: String| UrdfError::BadValue {
+        file: file.to_path_buf(),
+        place,
+        message,
+    };
+    let finite = |place: String, values: &[f64]| -> Result<(), UrdfError> {
+        match values.iter().find(|v| !v.is_finite()) {
+            Some(v) => Err(fail(place, format!("{v} is not a finite number"))),
+            None => Ok(()),
+        }
+    };
+    let origin = |place: String, o: &urdf_rs::Pose| -> Result<(), UrdfError> {
+        finite(place.clone() + " origin xyz", &o.xyz.0)?;
+        finite(place + " origin rpy", &o.rpy.0)
+    };
+    let geometry = |place: String, g: &Geometry| -> Result<(), UrdfError> {
+        let sizes: Vec<f64> = match g {
+            Geometry::Box { size } => size.0.to_vec(),
+            Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
+                vec![*radius, *length]
+            }
+            Geometry::Sphere { radius } => vec![*radius],
+            Geometry::Mesh { scale, .. } => {
+                if let Some(s) = scale {
+                    finite(place.clone() + " mesh scale", &s.0)?;
+                    if s.0.contains(&0.0) {
+                        return Err(fail(place + " mesh scale", "has a zero component".into()));
+                    }
+                }
+                vec![]
+            }
+        };
+        match sizes.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            Some(v) => Err(fail(place, format!("size {v} must be a positive number"))),
+            None => Ok(()),
+        }
+    };
+    for link in &robot.links {
+        let l = format!("link {:?}", link.name);
+        let i = &link.inertial;
+        origin(format!("{l} inertial"), &i.origin)?;
+        finite(format!("{l} inertial mass"), &[i.mass.value])?;
+        if i.mass.value < 0.0 {
+            return Err(fail(
+                format!("{l} inertial mass"),
+                format!("{} must not be negative", i.mass.value),
+            ));
+        }
+        let t = &i.inertia;
+        finite(
+            format!("{l} inertia"),
+            &[t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz],
+        )?;
+        for (k, v) in link.visual.iter().enumerate() {
+            origin(format!("{l} visual[{k}]"), &v.origin)?;
+            geometry(format!("{l} visual[{k}] geometry"), &v.geometry)?;
+        }
+        for (k, c) in link.collision.iter().enumerate() {
+            origin(format!("{l} collision[{k}]"), &c.origin)?;
+            geometry(format!("{l} collision[{k}] geometry"), &c.geometry)?;
+        }
+    }
+    for joint in &robot.joints {
+        let j = format!("joint {:?}", joint.name);
+        origin(j.clone(), &joint.origin)?;
+        finite(j.clone() + " axis", &joint.axis.xyz.0)?;
+        let lim = &joint.limit;
+        finite(
+            j.clone() + " limit",
+            &[lim.lower, lim.upper, lim.effort, lim.velocity],
+        )?;
+    }
+    Ok(())
+}
