@@ -24,3 +24,13 @@ pub fn isometry_from_rapier(p: &Pose) -> Isometry3<f64> {
         )),
     )
 }
+
+/// An f64 isometry as a rapier pose (f32; the caller checks finiteness).
+pub fn isometry_to_rapier(iso: &Isometry3<f64>) -> Pose {
+    let q = iso.rotation.quaternion();
+    Pose::from_parts(
+        vector_to_rapier(&iso.translation.vector),
+        rapier3d::math::Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32)
+            .normalize(),
+    )
+}

@@ -33,8 +33,14 @@
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::{
+    ColliderBuilder, ColliderHandle, MultibodyJointHandle, PhysicsWorld, RigidBodyHandle,
+};
+use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use regex::Regex;
 use sandsim_law::{MeshError, TriMesh};
+use sandsim_rapier::adapter::{isometry_to_rapier, vector_to_rapier};
+use sandsim_rapier::GranularForces;
 
 pub use rapier3d_urdf::urdf_rs;
 use urdf_rs::Geometry;
@@ -223,6 +229,135 @@ pub fn describe(
         robot,
         feet: out,
     })
+}
+
+/// A foot in the rapier world.
+#[derive(Clone, Debug)]
+pub struct FootHandles {
+    /// Link name.
+    pub link: String,
+    /// The link's rigid body.
+    pub body: RigidBodyHandle,
+    /// The colliders the plugin tracks, one per part of [`Foot::parts`]
+    /// (sensors in the link frame: they carry the granular force, contacts
+    /// go through the link's collision shapes).
+    pub colliders: Vec<ColliderHandle>,
+}
+
+/// A robot inserted into a rapier world.
+#[derive(Clone, Debug)]
+pub struct RobotHandles {
+    /// The rigid body of each URDF link, in link order (`None` for a link the
+    /// loader merged into its parent: an empty link on a fixed joint).
+    pub links: Vec<Option<RigidBodyHandle>>,
+    /// The multibody joint of each URDF joint, in joint order (`None` for a
+    /// joint merged away).
+    pub joints: Vec<Option<MultibodyJointHandle>>,
+    /// The feet, as in [`RobotDescription::feet`].
+    pub feet: Vec<FootHandles>,
+}
+
+impl RobotDescription {
+    /// Inserts the robot into `world` with its root link at `world_from_root`
+    /// (m, world frame), its joints as one rapier multibody, its masses from
+    /// the URDF's inertials, and every foot tracked by `sand`. rapier3d-urdf
+    /// builds the links and the primitive collision shapes; each mesh
+    /// collision shape is added here as the convex hull of the mesh (rapier's
+    /// loader would skip it), without mass.
+    pub fn insert(
+        &self,
+        world: &mut PhysicsWorld,
+        sand: &mut GranularForces,
+        world_from_root: &Isometry3<f64>,
+        fixed_root: bool,
+    ) -> Result<RobotHandles, UrdfError> {
+        let options = UrdfLoaderOptions {
+            shift: isometry_to_rapier(world_from_root),
+            make_roots_fixed: fixed_root,
+            ..UrdfLoaderOptions::default()
+        };
+        let folder = self.urdf.parent().unwrap_or(Path::new("."));
+        let loaded = UrdfRobot::from_robot(&self.robot, options, folder);
+        let link_of: Vec<usize> = loaded.links.iter().map(|l| l.urdf_link_index).collect();
+        let joint_of: Vec<usize> = loaded
+            .joints
+            .iter()
+            .map(|j| j.source_urdf_joint_index())
+            .collect();
+        let handles = loaded.insert_using_multibody_joints(
+            &mut world.bodies,
+            &mut world.colliders,
+            &mut world.multibody_joints,
+            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+        );
+        let mut links = vec![None; self.robot.links.len()];
+        for (k, link) in handles.links.iter().enumerate() {
+            links[link_of[k]] = Some(link.body);
+        }
+        let mut joints = vec![None; self.robot.joints.len()];
+        for (k, joint) in handles.joints.iter().enumerate() {
+            joints[joint_of[k]] = joint.joint;
+        }
+        // Mesh collision shapes, which rapier's loader skips.
+        for (index, link) in self.robot.links.iter().enumerate() {
+            let Some(body) = links[index] else { continue };
+            for collision in &link.collision {
+                if !matches!(collision.geometry, Geometry::Mesh { .. }) {
+                    continue;
+                }
+                let mesh = geometry_mesh(&self.urdf, &link.name, &collision.geometry, None)?
+                    .transformed(&pose(&collision.origin));
+                let points: Vec<_> = mesh
+                    .vertices
+                    .iter()
+                    .map(|p| vector_to_rapier(&p.coords))
+                    .collect();
+                let hull = ColliderBuilder::convex_hull(&points).ok_or_else(|| {
+                    UrdfError::MeshUnreadable {
+                        file: self.urdf.clone(),
+                        link: link.name.clone(),
+                        path: PathBuf::new(),
+                        message: "its convex hull is degenerate (flat or too few points)".into(),
+                    }
+                })?;
+                world
+                    .colliders
+                    .insert_with_parent(hull.density(0.0), body, &mut world.bodies);
+            }
+        }
+        let mut feet = Vec::new();
+        for foot in &self.feet {
+            let body = links[foot.link_index].ok_or_else(|| UrdfError::FootWithoutCollision {
+                file: self.urdf.clone(),
+                link: foot.link.clone(),
+            })?;
+            let mut colliders = Vec::new();
+            for part in &foot.parts {
+                let handle = world.colliders.insert_with_parent(
+                    ColliderBuilder::ball(1e-3).sensor(true).density(0.0),
+                    body,
+                    &mut world.bodies,
+                );
+                sand.track_mesh(&world.colliders, handle, part.clone())
+                    .map_err(|e| UrdfError::BadValue {
+                        file: self.urdf.clone(),
+                        place: format!("foot link {:?}", foot.link),
+                        message: e.to_string(),
+                    })?;
+                colliders.push(handle);
+            }
+            feet.push(FootHandles {
+                link: foot.link.clone(),
+                body,
+                colliders,
+            });
+        }
+        Ok(RobotHandles {
+            links,
+            joints,
+            feet,
+        })
+    }
 }
 
 /// The pose of a URDF origin: translation `xyz`, then roll, pitch, yaw about
