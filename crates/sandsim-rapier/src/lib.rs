@@ -252,6 +252,16 @@ pub struct PluginStats {
 }
 
 impl PluginStats {
+    /// Adds the evaluation counters of `other` (not the body counts).
+    fn merge(&mut self, other: &PluginStats) {
+        self.law_evaluations += other.law_evaluations;
+        self.drag_evaluations += other.drag_evaluations;
+        self.quasi_static_facets += other.quasi_static_facets;
+        self.drag_facets += other.drag_facets;
+        self.tangential_facets += other.tangential_facets;
+        self.clipped_facets += other.clipped_facets;
+    }
+
     fn add(&mut self, stats: &EvalStats) {
         self.law_evaluations += 1;
         self.quasi_static_facets += stats.quasi_static_facets as u64;
@@ -638,6 +648,23 @@ impl GranularForces {
         })
     }
 
+    /// A step whose state or result was not finite: no granular force at all.
+    fn reject(
+        &mut self,
+        group: &mut Group,
+        body: &mut rapier3d::prelude::RigidBody,
+        dynamic: bool,
+    ) {
+        self.rejected += 1;
+        if dynamic {
+            body.reset_forces(false);
+            body.reset_torques(false);
+        }
+        group.forced = false;
+        group.last = None;
+        group.key.clear();
+    }
+
     /// A body wholly above the sand this step: zero wrench, nothing evaluated;
     /// the user forces of `body` (given if it has any) are reset.
     fn cull(
@@ -994,23 +1021,11 @@ impl GranularForces {
             // Kinematic: the law at the current pose and velocity.
             _ => evaluate_all(&self.medium, &v_free, &w, 0.0, &still, parts),
         };
-        self.stats.law_evaluations += counted.law_evaluations;
-        self.stats.drag_evaluations += counted.drag_evaluations;
-        self.stats.quasi_static_facets += counted.quasi_static_facets;
-        self.stats.drag_facets += counted.drag_facets;
-        self.stats.tangential_facets += counted.tangential_facets;
-        self.stats.clipped_facets += counted.clipped_facets;
+        self.stats.merge(&counted);
         let total = match evaluated {
             Some(total) if total.is_finite() => total,
             _ => {
-                self.rejected += 1;
-                if dynamic {
-                    body.reset_forces(false);
-                    body.reset_torques(false);
-                    group.forced = false;
-                }
-                group.last = None;
-                group.key.clear();
+                self.reject(group, body, dynamic);
                 return;
             }
         };
@@ -1034,12 +1049,7 @@ impl GranularForces {
             let f32_torque = vector_to_rapier(&applied.torque);
             if !(f32_force.is_finite() && f32_torque.is_finite()) {
                 // Finite in f64 but beyond f32: never hand rapier an infinity.
-                self.rejected += 1;
-                body.reset_forces(false);
-                body.reset_torques(false);
-                group.forced = false;
-                group.last = None;
-                group.key.clear();
+                self.reject(group, body, true);
                 return;
             }
             group.forced = set_user_wrench(body, &applied);
@@ -1266,13 +1276,40 @@ impl DragSamples {
     /// other accelerations along it summing to `other` (m/s^2): panel by
     /// panel, the speed decays as under pure drag with the panel's mean drag
     /// (`v / (1 + kappa v t)`, whose squared speed integrates to
-    /// `v^2 t / (1 + kappa v t)`), then `other` is added.
+    /// `v^2 t / (1 + kappa v t)`), with `other` added half before and half
+    /// after (Strang splitting).
     fn impulse_along(
         &self,
         v0: f64,
         other: f64,
         mass: f64,
         direction: &Vector3<f64>,
+    ) -> (Wrench, Vec<Part>) {
+        let mut speed = v0;
+        self.integrate(|x, y| {
+            let t = y.tau - x.tau;
+            speed = (speed + other * t / 2.0).max(0.0);
+            let mean = (x.total.force + y.total.force) * 0.5;
+            let kappa = (-mean.dot(direction) / mass).max(0.0);
+            let decay = 1.0 + kappa * speed * t;
+            let weight = 0.5 * speed * speed * t / decay;
+            speed = (speed / decay + other * t / 2.0).max(0.0);
+            weight
+        })
+    }
+
+    /// The impulse over the step for the speed `profile` (N s, N m s about
+    /// the centre of mass) and its per-collider shares.
+    fn impulse(&self, profile: &SpeedProfile) -> (Wrench, Vec<Part>) {
+        self.integrate(|x, y| profile.weight(x.tau, y.tau) * 0.5)
+    }
+
+    /// The sum over the panels, in time order, of the panel's end samples
+    /// times `weight(start, end)`, for the total and each collider (whose
+    /// counters are those of the last sample).
+    fn integrate(
+        &self,
+        mut weight: impl FnMut(&DragSample, &DragSample) -> f64,
     ) -> (Wrench, Vec<Part>) {
         let mut panels = self.panels.clone();
         panels.sort_by(|a, b| self.samples[a.0].tau.total_cmp(&self.samples[b.0].tau));
@@ -1283,51 +1320,15 @@ impl DragSamples {
             .iter()
             .map(|(i, w, st)| (*i, Wrench::zero(w.point), *st))
             .collect();
-        let mut speed = v0;
         for (ia, ib) in panels {
             let (x, y) = (&self.samples[ia], &self.samples[ib]);
-            let t = y.tau - x.tau;
-            // Strang splitting: half of `other`, the drag decay, the other half.
-            speed = (speed + other * t / 2.0).max(0.0);
-            let mean = (x.total.force + y.total.force) * 0.5;
-            let kappa = (-mean.dot(direction) / mass).max(0.0);
-            let decay = 1.0 + kappa * speed * t;
-            let weight = 0.5 * speed * speed * t / decay;
-            impulse.force += (x.total.force + y.total.force) * weight;
-            impulse.torque += (x.total.torque + y.total.torque) * weight;
+            let w = weight(x, y);
+            impulse.force += (x.total.force + y.total.force) * w;
+            impulse.torque += (x.total.torque + y.total.torque) * w;
             for (share, (px, py)) in shares.iter_mut().zip(x.parts.iter().zip(&y.parts)) {
-                share.1.force += (px.1.force + py.1.force) * weight;
-                share.1.torque += (px.1.torque + py.1.torque) * weight;
+                share.1.force += (px.1.force + py.1.force) * w;
+                share.1.torque += (px.1.torque + py.1.torque) * w;
                 share.2 = py.2;
-            }
-            speed = (speed / decay + other * t / 2.0).max(0.0);
-        }
-        (impulse, shares)
-    }
-
-    /// The impulse over the step for the speed `profile` (N s, N m s about
-    /// the centre of mass) and its per-collider shares.
-    fn impulse(&self, profile: &SpeedProfile) -> (Wrench, Vec<Part>) {
-        let first = &self.samples[0];
-        let mut impulse = Wrench::zero(first.total.point);
-        let mut shares: Vec<Part> = first
-            .parts
-            .iter()
-            .map(|(i, w, st)| (*i, Wrench::zero(w.point), *st))
-            .collect();
-        for &(ia, ib) in &self.panels {
-            let (x, y) = (&self.samples[ia], &self.samples[ib]);
-            let weight = profile.weight(x.tau, y.tau) * 0.5;
-            impulse.force += (x.total.force + y.total.force) * weight;
-            impulse.torque += (x.total.torque + y.total.torque) * weight;
-            for (share, (px, py)) in shares.iter_mut().zip(x.parts.iter().zip(&y.parts)) {
-                share.1.force += (px.1.force + py.1.force) * weight;
-                share.1.torque += (px.1.torque + py.1.torque) * weight;
-            }
-        }
-        if let Some(last) = self.samples.iter().max_by(|a, b| a.tau.total_cmp(&b.tau)) {
-            for (share, p) in shares.iter_mut().zip(&last.parts) {
-                share.2 = p.2;
             }
         }
         (impulse, shares)

@@ -104,20 +104,12 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             } else {
                 figure::lowering(number, &out)?
             };
-            let mut stdout = std::io::stdout().lock();
-            if json {
-                writeln!(
-                    stdout,
-                    "{}",
-                    serde_json::to_string_pretty(&report.json).context("json")?
-                )?;
-            } else {
-                write!(stdout, "{}", report.text)?;
-                writeln!(stdout, "written to {}/", out.display())?;
-                for f in &report.written {
-                    writeln!(stdout, "  {}", f.display())?;
-                }
-            }
+            print_report(
+                json.then_some(&report.json),
+                &report.text,
+                &format!("written to {}/", out.display()),
+                &report.written,
+            )?;
             Ok(report.passed)
         }
         Some(Command::Run { world, out, json }) => {
@@ -160,22 +152,37 @@ fn run_world(
 ) -> Result<(), Failure> {
     let result = run::simulate(scene, true)?;
     let written = run::write_outputs(&result, &scene.medium, out)?;
-    let mut stdout = std::io::stdout().lock();
-    if json {
-        writeln!(
-            stdout,
-            "{}",
-            serde_json::to_string_pretty(&result.summary()).context("json")?
-        )?;
-    } else {
-        write!(stdout, "{}", run::summary_text(&result, label))?;
-        writeln!(
-            stdout,
+    print_report(
+        json.then(|| result.summary()).as_ref(),
+        &run::summary_text(&result, label),
+        &format!(
             "summary, trajectories and plots written to {}/",
             out.display()
-        )?;
-        for f in &written {
-            writeln!(stdout, "  {}", f.display())?;
+        ),
+        &written,
+    )
+}
+
+/// Prints `json` if given, else `text`, `heading` and the files written.
+fn print_report(
+    json: Option<&serde_json::Value>,
+    text: &str,
+    heading: &str,
+    written: &[PathBuf],
+) -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
+    match json {
+        Some(v) => writeln!(
+            stdout,
+            "{}",
+            serde_json::to_string_pretty(v).context("json")?
+        )?,
+        None => {
+            write!(stdout, "{text}")?;
+            writeln!(stdout, "{heading}")?;
+            for f in written {
+                writeln!(stdout, "  {}", f.display())?;
+            }
         }
     }
     Ok(())
@@ -183,24 +190,12 @@ fn run_world(
 
 fn run_validate(out: &std::path::Path, json: bool) -> Result<bool, Failure> {
     let report = validate::run(out)?;
-    let mut stdout = std::io::stdout().lock();
-    if json {
-        writeln!(
-            stdout,
-            "{}",
-            serde_json::to_string_pretty(&report.json).context("json")?
-        )?;
-    } else {
-        write!(stdout, "{}", report.text)?;
-        writeln!(
-            stdout,
-            "plots and validate.json written to {}/",
-            out.display()
-        )?;
-        for f in &report.written {
-            writeln!(stdout, "  {}", f.display())?;
-        }
-    }
+    print_report(
+        json.then_some(&report.json),
+        &report.text,
+        &format!("plots and validate.json written to {}/", out.display()),
+        &report.written,
+    )?;
     Ok(report.passed)
 }
 

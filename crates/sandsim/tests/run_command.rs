@@ -4,6 +4,25 @@
 use std::path::Path;
 use std::process::Command;
 
+/// `sandsim run WORLD --json --out OUT`, which must succeed; its JSON summary.
+fn run_json(world: &Path, out: &Path) -> serde_json::Value {
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(world)
+        .arg("--json")
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    serde_json::from_slice(&run.stdout).unwrap()
+}
+
 fn world() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/drop.toml")
 }
@@ -105,21 +124,7 @@ fn bare_sandsim_runs_the_built_in_drop_world() {
 fn near_fluidisation_the_sphere_rests_on_the_bed_floor() {
     let world = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/fluidised.toml");
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_fluidised");
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .arg("run")
-        .arg(&world)
-        .arg("--json")
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let v = run_json(&world, &out);
     let b = &v["bodies"][0];
     let depth = b["final_depth"].as_f64().unwrap();
     // On the floor 0.2 m down: rapier lets a resting contact penetrate by up
@@ -146,21 +151,7 @@ fn a_body_that_never_reaches_the_sand_still_gets_its_outputs() {
         "[simulation]\nduration = 0.01\n[[bodies]]\nname = \"lid\"\nshape = \"box\"\nsize = [0.1, 0.1, 0.01]\nmotion = \"kinematic\"\nposition = [0.0, 0.0, 0.5]\norientation_rpy_deg = [10.0, 0.0, 0.0]\n",
     )
     .unwrap();
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .arg("run")
-        .arg(&world)
-        .arg("--json")
-        .arg("--out")
-        .arg(dir.join("out"))
-        .output()
-        .unwrap();
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    let v = run_json(&world, &dir.join("out"));
     let b = &v["bodies"][0];
     assert!(b["final_depth"].as_f64().unwrap() < -0.4, "{b}");
     assert_eq!(b["max_force"].as_f64().unwrap(), 0.0);
