@@ -128,16 +128,18 @@
 //! velocity to hand rapier instead; with it the final depth of a drop without
 //! drag is second order (`tests/dt_order.rs`).
 //!
-//! **Limits.** `u_free` knows gravity only: forces you add after `apply`,
-//! contacts and joint impulses are not in it. For a body pushed or pulled by
-//! them the predicted direction of motion can be wrong: a foot held in the
-//! sand that a joint is lifting is predicted to sink, so for that step the
-//! medium resists a downward motion that does not happen (up to its yield
-//! force, upward, along the actual motion) — energy can enter there, once per
-//! step, bounded by the yield. For a link of an articulated body (multibody),
-//! `M` is the link's own mass matrix, not the articulated one, so the hold
-//! test and the clamp are judged on the link alone. Both matter for robots,
-//! where joint actuation should be part of the prediction (the robots issue).
+//! **Bodies moved by joints or contacts.** By default `u_free` knows gravity
+//! only: forces you add after `apply`, contacts and joint impulses are not in
+//! it, and `M` is the body's own mass matrix. For a robot's foot that is
+//! wrong twice: the robot's weight reaches the foot through its joints (held
+//! against its own weight only, the foot lets the robot sink at the yield
+//! force), and a foot a joint lifts is predicted to sink. For such bodies call
+//! [`GranularForces::follow_constraints`]: their free twist is then predicted
+//! with the constraint wrench they received over the last step, measured from
+//! their change of twist (`J = m (v - v_before)/dt - m g - F_before`). Under a
+//! steady load this is exact, and a standing robot is held with exactly its
+//! weight, bit-identically at rest (`tests/jointed_standing.rs`); under a
+//! changing load the prediction lags one step.
 //! When the medium holds a body, the per-collider read-back is each collider's
 //! law wrench scaled by the hold's projection onto it; only the body wrench
 //! ([`GranularForces::body_wrench`]) is exactly what rapier receives.
@@ -198,6 +200,16 @@ struct Tracked {
     stats: EvalStats,
 }
 
+/// What a body did at the last `apply`: its twist then and the granular
+/// wrench it was given.
+#[derive(Clone, Copy)]
+struct Before {
+    linvel: Vector3<f64>,
+    angvel: Vector3<f64>,
+    force: Vector3<f64>,
+    torque: Vector3<f64>,
+}
+
 /// Tracked colliders of one body (indices into `tracked`).
 struct Group {
     body: RigidBodyHandle,
@@ -214,6 +226,12 @@ struct Group {
     /// Whether the body was culled in the last step (its colliders' read-back
     /// is then already the zero wrench).
     culled: bool,
+    /// Whether the free motion is predicted with the constraint wrench measured
+    /// over the last step ([`GranularForces::follow_constraints`]).
+    follow: bool,
+    /// The twist at the last `apply` and the granular wrench applied then
+    /// (about the centre of mass), for the measured constraint wrench.
+    before: Option<Before>,
 }
 
 /// Cumulative counters of what [`GranularForces::apply`] did, since the
@@ -286,6 +304,8 @@ pub struct GranularForces {
     scratch: Scratch,
     rejected: usize,
     stats: PluginStats,
+    /// Bodies whose free motion is predicted with their measured constraint wrench.
+    following: Vec<RigidBodyHandle>,
 }
 
 impl GranularForces {
@@ -308,6 +328,7 @@ impl GranularForces {
             scratch: Scratch::default(),
             rejected: 0,
             stats: PluginStats::default(),
+            following: Vec::new(),
         }
     }
 
@@ -404,6 +425,8 @@ impl GranularForces {
                     forced: forced.contains(&t.body),
                     key: Vec::new(),
                     culled: false,
+                    follow: self.following.contains(&t.body),
+                    before: None,
                 }),
             }
         }
@@ -451,6 +474,32 @@ impl GranularForces {
             self.track(colliders, h, edge_length)?;
         }
         Ok(marked.len())
+    }
+
+    /// Predicts the free motion of `body` (which must have tracked colliders)
+    /// with the constraint wrench it received over its last step: what joints,
+    /// contacts and forces added after [`apply`](Self::apply) did to it,
+    /// measured from its change of twist. Use it for bodies that carry or are
+    /// driven by other bodies, such as the links of a robot: a foot standing
+    /// in the sand under the robot's weight is then held with that weight
+    /// (up to the yield force), and a foot a joint lifts is not predicted to
+    /// sink. Returns `false` if `body` has no tracked collider.
+    ///
+    /// The measured wrench lags by one step, so the prediction is exact for
+    /// slowly varying loads (standing, quasi-static walking); it is the
+    /// constraint force of the step before, net of gravity and of the granular
+    /// wrench applied then (gyroscopic terms are neglected).
+    pub fn follow_constraints(&mut self, body: RigidBodyHandle) -> bool {
+        if !self.following.contains(&body) {
+            self.following.push(body);
+        }
+        match self.group_index.get(&body) {
+            Some(&g) => {
+                self.groups[g].follow = true;
+                true
+            }
+            None => false,
+        }
     }
 
     /// The facet mesh of a tracked collider (collider frame).
@@ -663,6 +712,7 @@ impl GranularForces {
         group.forced = false;
         group.last = None;
         group.key.clear();
+        group.before = None;
     }
 
     /// A body wholly above the sand this step: zero wrench, nothing evaluated;
@@ -697,6 +747,7 @@ impl GranularForces {
         }
         group.forced = false;
         group.key.clear();
+        group.before = None;
     }
 
     fn apply_body(
@@ -748,8 +799,19 @@ impl GranularForces {
         let com = Point3::from(vector_from_rapier(body.mass_properties().world_com));
         let v = vector_from_rapier(body.linvel());
         let w = vector_from_rapier(body.angvel());
-        // The velocity the body would have without the granular force.
-        let v_free = if dynamic { v + g * dt } else { v };
+        // The twist the body would have without the granular force: under
+        // gravity alone, or (following its constraints) also under the
+        // constraint wrench measured over the last step,
+        // J = m (v - v_before) / dt - m g - F_before, likewise for the torque.
+        let mut w_free = w;
+        let v_free = match (dynamic, group.follow, group.before) {
+            (true, true, Some(b)) if body.mass() > 0.0 => {
+                w_free = w + (w - b.angvel) - inverse_inertia(body) * b.torque * dt;
+                v + (v - b.linvel) - b.force * (dt / body.mass() as f64)
+            }
+            (true, _, _) => v + g * dt,
+            (false, _, _) => v,
+        };
         let speed = v.norm().max(v_free.norm());
         let culled = speed.is_finite()
             && w.norm().is_finite()
@@ -770,6 +832,9 @@ impl GranularForces {
             return;
         }
         group.culled = false;
+        // From here on the law and the hold see the free twist.
+        let w_now = w;
+        let w = w_free;
         // Bit-identical inputs give a bit-identical result: a body at rest in
         // the sand (rapier leaves its pose and twist unchanged) reuses the last
         // step's wrench without evaluating the law.
@@ -814,6 +879,12 @@ impl GranularForces {
         scratch
             .key
             .extend([dt, ahead, g.x, g.y, g.z].iter().map(|x| x.to_bits()));
+        if let (true, Some(b)) = (group.follow, group.before) {
+            let before = [b.linvel, b.angvel, b.force, b.torque];
+            scratch
+                .key
+                .extend(before.iter().flat_map(|x| x.iter().map(|c| c.to_bits())));
+        }
         for &i in &group.members {
             if let Some(p) = colliders
                 .get(self.tracked[i].collider)
@@ -831,10 +902,17 @@ impl GranularForces {
                 scratch.key.extend(c.iter().map(|x| x.to_bits() as u64));
             }
         }
+        let before = |applied: &Wrench| Before {
+            linvel: v,
+            angvel: w_now,
+            force: applied.force,
+            torque: applied.torque,
+        };
         if let (true, Some(applied)) = (group.key == scratch.key, group.last) {
             self.stats.bodies_reused += 1;
             if dynamic {
                 group.forced = set_user_wrench(body, &applied);
+                group.before = Some(before(&applied));
             }
             return;
         }
@@ -1053,6 +1131,7 @@ impl GranularForces {
                 return;
             }
             group.forced = set_user_wrench(body, &applied);
+            group.before = Some(before(&applied));
         }
         group.last = Some(applied);
     }
