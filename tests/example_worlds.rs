@@ -10,7 +10,11 @@ fn every_world_loads_and_gives_a_finite_wrench() {
     assert!(worlds.len() >= 9, "{worlds:?}");
     for path in worlds {
         let s = scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        assert!(!s.bodies.is_empty(), "{}", path.display());
+        assert!(
+            !s.bodies.is_empty() || !s.robots.is_empty(),
+            "{}",
+            path.display()
+        );
         for body in &s.bodies {
             let facets = body.facets(&s.file).unwrap_or_else(|e| panic!("{e}"));
             let state = BodyState {

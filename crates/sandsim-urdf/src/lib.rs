@@ -30,6 +30,9 @@
 //! never built with missing parts.
 #![warn(missing_docs)]
 
+pub mod actuators;
+pub mod controllers;
+
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -108,19 +111,21 @@ pub enum UrdfError {
         /// Why.
         message: String,
     },
-    /// A `feet` pattern that is not a valid regular expression.
-    #[error("feet pattern {pattern:?}: {message}")]
+    /// A `feet` or `resolution` pattern that is not a valid regular expression.
+    #[error("link pattern {pattern:?}: {message}")]
     BadPattern {
         /// The pattern.
         pattern: String,
         /// The regex compiler's message.
         message: String,
     },
-    /// A `feet` pattern that matches no link.
-    #[error("{file}: feet pattern {pattern:?} matches no link (links: {links})")]
+    /// A `feet` (or `resolution`) pattern that matches no link.
+    #[error("{file}: {what} pattern {pattern:?} matches no link (links: {links})")]
     NoMatch {
         /// The URDF file.
         file: PathBuf,
+        /// Which list the pattern is from: `feet` or `resolution`.
+        what: &'static str,
         /// The pattern.
         pattern: String,
         /// The robot's link names, comma-separated.
@@ -134,6 +139,27 @@ pub enum UrdfError {
         /// The link.
         link: String,
     },
+}
+
+/// Facet edge lengths for the feet's collision primitives, m.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Resolution {
+    /// Edge for the links no pattern below matches; `None`: 1/50 of each
+    /// primitive's size.
+    pub default: Option<f64>,
+    /// `(pattern, edge)`: links whose whole name matches `pattern` (a regular
+    /// expression) use `edge`; the first matching pattern wins. Every pattern
+    /// must match a link.
+    pub links: Vec<(String, f64)>,
+}
+
+impl From<Option<f64>> for Resolution {
+    fn from(default: Option<f64>) -> Self {
+        Resolution {
+            default,
+            links: Vec::new(),
+        }
+    }
 }
 
 /// A foot: a link that interacts with the sand.
@@ -162,13 +188,14 @@ pub struct RobotDescription {
 /// Reads and checks the URDF file `urdf`; `feet` are regular expressions
 /// matched against whole link names; `package://NAME/...` meshes are looked
 /// for in each of `packages` (as `DIR/NAME/...`), then beside the URDF's
-/// folder. Foot primitives are faceted at edge length `edge` (m; default 1/50
-/// of each primitive's size).
+/// folder. Foot primitives are faceted at the edge lengths of `resolution`
+/// (m; an `Option<f64>` sets one edge for all, `None` gives 1/50 of each
+/// primitive's size); mesh feet are used as their files tessellate them.
 pub fn describe(
     urdf: &Path,
     feet: &[String],
     packages: &[PathBuf],
-    edge: Option<f64>,
+    resolution: impl Into<Resolution>,
 ) -> Result<RobotDescription, UrdfError> {
     let file = urdf.to_path_buf();
     let text = std::fs::read_to_string(urdf).map_err(|e| UrdfError::Read {
@@ -203,7 +230,29 @@ pub fn describe(
             }
         }
     }
-    let foot_links = match_feet(&file, &robot, feet)?;
+    let foot_links = match_links(&file, &robot, feet, "feet")?;
+    let resolution: Resolution = resolution.into();
+    let mut edges = Vec::new();
+    for (pattern, edge) in &resolution.links {
+        if !(edge.is_finite() && *edge > 0.0) {
+            return Err(UrdfError::BadValue {
+                file: file.clone(),
+                place: format!("resolution for links {pattern:?}"),
+                message: format!("facet edge must be a positive length in m, got {edge}"),
+            });
+        }
+        match_links(&file, &robot, std::slice::from_ref(pattern), "resolution")?;
+        edges.push((link_pattern(pattern)?, *edge));
+    }
+    if let Some(edge) = resolution.default {
+        if !(edge.is_finite() && edge > 0.0) {
+            return Err(UrdfError::BadValue {
+                file: file.clone(),
+                place: "resolution".into(),
+                message: format!("facet edge must be a positive length in m, got {edge}"),
+            });
+        }
+    }
     let mut out = Vec::new();
     for index in foot_links {
         let link = &robot.links[index];
@@ -213,6 +262,11 @@ pub fn describe(
                 link: link.name.clone(),
             });
         }
+        let edge = edges
+            .iter()
+            .find(|(re, _)| re.is_match(&link.name))
+            .map(|&(_, e)| e)
+            .or(resolution.default);
         let mut parts = Vec::new();
         for collision in &link.collision {
             let mesh = geometry_mesh(&file, &link.name, &collision.geometry, edge)?;
@@ -346,6 +400,8 @@ impl RobotDescription {
                     })?;
                 colliders.push(handle);
             }
+            // The robot's weight reaches the foot through its joints.
+            sand.follow_constraints(body);
             feet.push(FootHandles {
                 link: foot.link.clone(),
                 body,
@@ -373,17 +429,24 @@ pub fn pose(origin: &urdf_rs::Pose) -> Isometry3<f64> {
 
 /// Indices of the links matched by any of `patterns` (whole names); every
 /// pattern must match at least one link.
-fn match_feet(
+/// A link-name pattern, anchored to the whole name.
+fn link_pattern(pattern: &str) -> Result<Regex, UrdfError> {
+    Regex::new(&format!("^(?:{pattern})$")).map_err(|e| UrdfError::BadPattern {
+        pattern: pattern.to_string(),
+        message: e.to_string(),
+    })
+}
+
+/// The links (indices) any of `patterns` matches; every pattern must match one.
+fn match_links(
     file: &Path,
     robot: &urdf_rs::Robot,
     patterns: &[String],
+    what: &'static str,
 ) -> Result<Vec<usize>, UrdfError> {
     let mut found = vec![false; robot.links.len()];
     for pattern in patterns {
-        let re = Regex::new(&format!("^(?:{pattern})$")).map_err(|e| UrdfError::BadPattern {
-            pattern: pattern.clone(),
-            message: e.to_string(),
-        })?;
+        let re = link_pattern(pattern)?;
         let mut any = false;
         for (i, link) in robot.links.iter().enumerate() {
             if re.is_match(&link.name) {
@@ -395,6 +458,7 @@ fn match_feet(
             let links: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
             return Err(UrdfError::NoMatch {
                 file: file.to_path_buf(),
+                what,
                 pattern: pattern.clone(),
                 links: links.join(", "),
             });

@@ -1,7 +1,7 @@
 //! The `sandsim` command line.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
@@ -118,13 +118,14 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             run_world(&scene, &world.display().to_string(), &out, json).map(|()| true)
         }
         None => {
-            // The built-in default world: the paper's impact drops.
-            let path = PathBuf::from("worlds/drop.toml (built in)");
-            let scene = scene::parse(DEFAULT_WORLD, &path)?;
+            // The built-in default world: the hexapod walking on sand. Its
+            // URDF and meshes are found from the source tree's worlds/ folder.
+            let path = Path::new(DEFAULT_WORLD_PATH);
+            let scene = scene::parse(DEFAULT_WORLD, path)?;
             run_world(
                 &scene,
-                "built-in drop world (worlds/drop.toml)",
-                &PathBuf::from("out/drop"),
+                "built-in hexapod world (worlds/hexapod.toml)",
+                &PathBuf::from("out/hexapod"),
                 false,
             )
             .map(|()| true)
@@ -132,8 +133,13 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
     }
 }
 
-/// The world bare `sandsim` runs.
-pub const DEFAULT_WORLD: &str = include_str!("../../../worlds/drop.toml");
+/// The world bare `sandsim` runs: the RHex-style hexapod's tripod gait.
+pub const DEFAULT_WORLD: &str = include_str!("../../../worlds/hexapod.toml");
+
+/// Where the default world lives in the source tree (its robots are found
+/// from there).
+pub const DEFAULT_WORLD_PATH: &str =
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../../worlds/hexapod.toml");
 
 /// `out/<stem of the world file>`.
 fn default_out(world: &std::path::Path) -> PathBuf {

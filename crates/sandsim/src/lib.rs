@@ -30,6 +30,7 @@
 pub mod cli;
 pub mod figure;
 pub mod plot;
+pub mod robots;
 pub mod run;
 pub mod scene;
 pub mod validate;

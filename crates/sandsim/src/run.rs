@@ -28,6 +28,7 @@ use serde_json::{json, Value};
 
 use crate::cli::Failure;
 use crate::plot::{xy_plot, Series};
+use crate::robots::{LiveRobot, RobotRun};
 use crate::scene::{Body, Motion, Scene, Shape};
 
 /// A body is at rest when no point of it moves faster than this (its
@@ -103,6 +104,8 @@ pub struct RunResult {
     pub duration: f64,
     /// Per body, in scene order.
     pub bodies: Vec<BodyRun>,
+    /// Per robot, in scene order.
+    pub robots: Vec<RobotRun>,
     /// Wall-clock time of the stepping, s.
     pub wall_time: f64,
 }
@@ -134,7 +137,7 @@ impl RunResult {
             "duration": self.duration,
             "steps": self.steps,
             "bodies": bodies,
-            "robots": [],
+            "robots": self.robots.iter().map(RobotRun::summary).collect::<Vec<_>>(),
         })
     }
 }
@@ -201,7 +204,7 @@ pub fn simulate_with(
     mut observe: impl FnMut(&GranularForces),
 ) -> Result<RunResult, Failure> {
     let dt = scene.simulation.timestep;
-    let (mut world, mut sand, mut live) = build(scene)?;
+    let (mut world, mut sand, mut live, mut robots) = build(scene)?;
     let steps = (scene.simulation.duration / dt).round().max(1.0) as usize;
     let stride = steps.div_ceil(MAX_SAMPLES).max(1);
     let surface = scene.medium.surface();
@@ -226,6 +229,10 @@ pub fn simulate_with(
         l.run.samples.push(s);
         l.run.max_depth = s.depth;
     }
+    for r in &mut robots {
+        r.record(&world, &sand, 0.0, dt, true)
+            .map_err(|e| runtime(scene, e))?;
+    }
     for step in 1..=steps {
         sand.apply(
             &mut world.bodies,
@@ -233,6 +240,10 @@ pub fn simulate_with(
             &world.integration_parameters,
             world.gravity,
         );
+        let started_at = (step - 1) as f64 * dt;
+        for r in &mut robots {
+            r.command(started_at, &mut world, dt);
+        }
         world.step();
         observe(&sand);
         let time = step as f64 * dt;
@@ -263,6 +274,13 @@ pub fn simulate_with(
                 l.run.samples.push(s);
             }
         }
+        let keep = step % stride == 0 || step == steps;
+        for r in &mut robots {
+            if let Err(e) = r.record(&world, &sand, time, dt, keep) {
+                bar.finish();
+                return Err(runtime(scene, e));
+            }
+        }
         bar.update(step, steps, time);
     }
     bar.finish();
@@ -278,13 +296,19 @@ pub fn simulate_with(
             l.run
         })
         .collect();
+    let duration = steps as f64 * dt;
     Ok(RunResult {
         steps,
         timestep: dt,
-        duration: steps as f64 * dt,
+        duration,
         bodies,
+        robots: robots.into_iter().map(|r| r.finish(duration)).collect(),
         wall_time,
     })
+}
+
+fn runtime(scene: &Scene, message: String) -> Failure {
+    Failure::Runtime(anyhow::anyhow!("{}: {message}", scene.file.display()))
 }
 
 /// A scene as a rapier world: z-up gravity, the scene's time step, the bed
@@ -300,7 +324,7 @@ pub struct SceneWorld {
 
 /// Builds the rapier world of `scene` (as `sandsim run` steps it).
 pub fn scene_world(scene: &Scene) -> Result<SceneWorld, Failure> {
-    let (world, sand, live) = build(scene)?;
+    let (world, sand, live, _) = build(scene)?;
     Ok(SceneWorld {
         world,
         sand,
@@ -308,7 +332,9 @@ pub fn scene_world(scene: &Scene) -> Result<SceneWorld, Failure> {
     })
 }
 
-fn build(scene: &Scene) -> Result<(PhysicsWorld, GranularForces, Vec<Live>), Failure> {
+type Built = (PhysicsWorld, GranularForces, Vec<Live>, Vec<LiveRobot>);
+
+fn build(scene: &Scene) -> Result<Built, Failure> {
     let mut world = PhysicsWorld::new();
     world.gravity = vector_to_rapier(&scene.simulation.gravity);
     world.integration_parameters.dt = scene.simulation.timestep as f32;
@@ -332,7 +358,18 @@ fn build(scene: &Scene) -> Result<(PhysicsWorld, GranularForces, Vec<Live>), Fai
     for body in &scene.bodies {
         live.push(insert(scene, body, &mut world, &mut sand)?);
     }
-    Ok((world, sand, live))
+    if !scene.robots.is_empty() {
+        // Rapier sweeps every fast body's colliders for tunnelling (CCD),
+        // recomputing a convex hull's mass properties each time: for robot
+        // legs whirling through sand that was most of the step. Nothing here
+        // can tunnel: the sand is no collider and the floor slab is 2 m thick.
+        world.integration_parameters.max_ccd_substeps = 0;
+    }
+    let mut robots = Vec::with_capacity(scene.robots.len());
+    for robot in &scene.robots {
+        robots.push(LiveRobot::insert(robot, scene, &mut world, &mut sand)?);
+    }
+    Ok((world, sand, live, robots))
 }
 
 /// The rapier body and collider of a scene body, tracked by the plugin.
@@ -683,6 +720,66 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
         )?;
         written.push(force_path);
     }
+    let robot_stems: Vec<String> = result.robots.iter().map(|r| file_stem(&r.name)).collect();
+    for (i, r) in result.robots.iter().enumerate() {
+        let stem = if robot_stems.iter().filter(|s| **s == robot_stems[i]).count() > 1 {
+            format!("{}_{i}", robot_stems[i])
+        } else {
+            robot_stems[i].clone()
+        };
+        let path = out.join(format!("robot_{stem}.csv"));
+        let mut header = vec![
+            "time_s".to_string(),
+            "base_x_m".into(),
+            "base_y_m".into(),
+            "base_z_m".into(),
+        ];
+        for f in &r.feet {
+            let l = file_stem(&f.link);
+            header.extend([
+                format!("{l}_fx_n"),
+                format!("{l}_fy_n"),
+                format!("{l}_fz_n"),
+                format!("{l}_depth_m"),
+            ]);
+        }
+        let mut text = header.join(",") + "\n";
+        for s in &r.samples {
+            let mut row = vec![s.time, s.base.x, s.base.y, s.base.z];
+            for f in &s.feet {
+                row.extend([f.force.x, f.force.y, f.force.z, f.depth]);
+            }
+            let cells: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+            text.push_str(&cells.join(","));
+            text.push('\n');
+        }
+        std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+        written.push(path);
+        let plot = out.join(format!("feet_{stem}.svg"));
+        let series: Vec<Series> = r
+            .feet
+            .iter()
+            .enumerate()
+            .map(|(k, f)| Series {
+                label: f.link.clone(),
+                points: r
+                    .samples
+                    .iter()
+                    .map(|s| (s.time, s.feet[k].force.z))
+                    .collect(),
+                markers: false,
+                color: k,
+            })
+            .collect();
+        xy_plot(
+            &plot,
+            &format!("{}: vertical granular force on each foot", r.name),
+            "time (s)",
+            "vertical granular force (N)",
+            &series,
+        )?;
+        written.push(plot);
+    }
     let depth_path = out.join("depth.svg");
     let series: Vec<Series> = result
         .bodies
@@ -727,6 +824,27 @@ pub fn summary_text(result: &RunResult, world: &str) -> String {
             "  {}: final depth {:.6} m{exact}, max depth {:.6} m, {rest}, max force {:.4} N\n",
             b.name, b.final_depth, b.max_depth, b.max_force
         ));
+    }
+    for r in &result.robots {
+        let cot = r
+            .cost_of_transport
+            .map_or("-".to_string(), |c| format!("{c:.2}"));
+        text.push_str(&format!(
+            "  robot {} ({:.3} kg): moved {:.4} m ({:.4} m/s), base sank {:.4} m, peak foot force {:.3} N, work {:.3} J, cost of transport {cot}\n",
+            r.name,
+            r.mass,
+            r.distance,
+            r.mean_speed,
+            r.start_position.z - r.final_position.z,
+            r.peak_foot_force(),
+            r.work
+        ));
+        let sinkage: Vec<String> = r
+            .feet
+            .iter()
+            .map(|f| format!("{} {:.4}", f.link, f.final_depth))
+            .collect();
+        text.push_str(&format!("    foot depths (m): {}\n", sinkage.join(", ")));
     }
     text
 }

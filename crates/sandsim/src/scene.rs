@@ -51,7 +51,8 @@ struct RawScene {
     medium: Option<RawMedium>,
     #[serde(default)]
     bodies: Vec<RawBody>,
-    robots: Option<toml::Value>,
+    #[serde(default)]
+    robots: Vec<crate::robots::RawRobot>,
     ros2: Option<toml::Value>,
 }
 
@@ -252,6 +253,8 @@ pub struct Scene {
     pub floor: Option<f64>,
     /// The bodies.
     pub bodies: Vec<Body>,
+    /// The robots.
+    pub robots: Vec<crate::robots::Robot>,
 }
 
 /// Smallest and largest time step of a scene, s (rapier steps in f32: below
@@ -311,12 +314,6 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let field = if field == "." { String::new() } else { field };
         fail(field, located(text, &e.into_inner()))
     })?;
-    if raw.robots.is_some() {
-        return Err(fail(
-            "robots".into(),
-            "URDF robots are not supported by this version of sandsim (bodies only)".into(),
-        ));
-    }
     if raw.ros2.is_some() {
         return Err(fail(
             "ros2".into(),
@@ -338,12 +335,14 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         }
         bodies.push(body);
     }
+    let robots = crate::robots::parse(raw.robots, dir, &fail)?;
     Ok(Scene {
         file: path.to_path_buf(),
         simulation,
         medium,
         floor,
         bodies,
+        robots,
     })
 }
 

@@ -1,6 +1,6 @@
-//! `sandsim run` on the default drop world stops both bodies at the exact
-//! depth, reports rest, and writes its summary, CSV trajectories and plots;
-//! bare `sandsim` runs the same built-in world.
+//! `sandsim run` on the drop world stops both bodies at the exact depth,
+//! reports rest, and writes its summary, CSV trajectories and plots; bare
+//! `sandsim` runs the built-in hexapod world and writes its foot forces.
 use std::path::Path;
 use std::process::Command;
 
@@ -96,7 +96,7 @@ fn run_writes_a_summary_that_matches_the_exact_drop() {
 }
 
 #[test]
-fn bare_sandsim_runs_the_built_in_drop_world() {
+fn bare_sandsim_runs_the_built_in_hexapod_world() {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bare_sandsim");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -111,13 +111,11 @@ fn bare_sandsim_runs_the_built_in_drop_world() {
         String::from_utf8_lossy(&run.stderr)
     );
     let text = String::from_utf8_lossy(&run.stdout);
-    assert!(text.contains("built-in drop world"), "{text}");
-    assert!(
-        text.contains("sphere: final depth") && text.contains("(exact"),
-        "{text}"
-    );
-    assert!(text.contains("written to out/drop/"), "{text}");
-    assert!(dir.join("out/drop/depth.svg").exists());
+    assert!(text.contains("built-in hexapod world"), "{text}");
+    assert!(text.contains("robot hexapod (5.000 kg): moved"), "{text}");
+    assert!(text.contains("written to out/hexapod/"), "{text}");
+    assert!(dir.join("out/hexapod/feet_hexapod.svg").exists());
+    assert!(dir.join("out/hexapod/robot_hexapod.csv").exists());
 }
 
 #[test]

@@ -1,0 +1,280 @@
+//! Joint actuators: per-joint PD position or velocity control (rapier's
+//! implicit joint motors) within the URDF's effort and velocity limits, and
+//! effort commands.
+//!
+//! A position command `(q_ref, v_ref)` drives the joint with the force
+//! `stiffness (q_ref - q) + damping (v_ref - v)`, integrated implicitly by
+//! rapier's solver (stable for any gains) and clamped to the joint's effort
+//! limit. The reference itself never moves faster than the joint's velocity
+//! limit: a far target is approached at that speed. A velocity command is the
+//! same with the reference following the velocity. Angles are unwrapped: a
+//! continuous joint driven at constant speed has a position that grows without
+//! bound, as its reference does.
+//!
+//! Units: revolute and continuous joints in rad, rad/s, N m, N m/rad and
+//! N m s/rad; prismatic joints in m, m/s, N, N/m and N s/m.
+
+use rapier3d::prelude::{JointAxis, MotorModel, MultibodyJointHandle, PhysicsWorld, Vector};
+
+use crate::urdf_rs::JointType;
+use crate::{RobotDescription, RobotHandles};
+
+/// Gains of a PD joint servo.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gains {
+    /// Stiffness: N m/rad (revolute) or N/m (prismatic).
+    pub stiffness: f64,
+    /// Damping: N m s/rad (revolute) or N s/m (prismatic).
+    pub damping: f64,
+}
+
+/// What a joint is asked to do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Command {
+    /// Follow a position (rad or m) with a feed-forward velocity (rad/s or m/s).
+    Position {
+        /// Target position.
+        position: f64,
+        /// Target velocity (the position's rate of change), 0 to hold.
+        velocity: f64,
+    },
+    /// Turn or slide at a velocity (rad/s or m/s).
+    Velocity(f64),
+    /// Apply an effort (N m or N), clamped to the effort limit.
+    Effort(f64),
+    /// No actuation: the joint moves freely.
+    Free,
+}
+
+/// One actuated joint.
+#[derive(Clone, Debug)]
+pub struct Drive {
+    /// URDF joint name.
+    pub name: String,
+    /// Whether the joint slides (prismatic, m) rather than turns (rad).
+    pub linear: bool,
+    /// The multibody joint.
+    pub handle: MultibodyJointHandle,
+    /// Effort limit from the URDF (N m or N); infinite where the URDF gives none.
+    pub effort_limit: f64,
+    /// Velocity limit from the URDF (rad/s or m/s); infinite where none is given.
+    pub velocity_limit: f64,
+    /// Servo gains.
+    pub gains: Gains,
+    /// The current command.
+    pub command: Command,
+    /// The rate-limited reference the servo follows (position, velocity).
+    reference: Option<(f64, f64)>,
+}
+
+impl Drive {
+    fn axis(&self) -> JointAxis {
+        if self.linear {
+            JointAxis::LinX
+        } else {
+            JointAxis::AngX
+        }
+    }
+}
+
+/// The actuated joints of a robot (revolute, continuous and prismatic).
+#[derive(Clone, Debug)]
+pub struct Actuators {
+    /// One per actuated joint, in URDF joint order.
+    pub drives: Vec<Drive>,
+}
+
+/// Position (rad or m) and velocity (rad/s or m/s) of a joint.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointState {
+    /// Position, unwrapped for turning joints.
+    pub position: f64,
+    /// Velocity.
+    pub velocity: f64,
+}
+
+impl Actuators {
+    /// The actuated joints of an inserted robot, each with `gains` and holding
+    /// its initial position. The URDF's `limit effort` and `limit velocity`
+    /// bound the servo (a missing or zero limit means none).
+    pub fn new(robot: &RobotDescription, handles: &RobotHandles, gains: Gains) -> Actuators {
+        let mut drives = Vec::new();
+        for (joint, handle) in robot.robot.joints.iter().zip(&handles.joints) {
+            let Some(handle) = *handle else { continue };
+            let linear = match joint.joint_type {
+                JointType::Revolute | JointType::Continuous => false,
+                JointType::Prismatic => true,
+                _ => continue,
+            };
+            let limit = |x: f64| if x > 0.0 { x } else { f64::INFINITY };
+            drives.push(Drive {
+                name: joint.name.clone(),
+                linear,
+                handle,
+                effort_limit: limit(joint.limit.effort),
+                velocity_limit: limit(joint.limit.velocity),
+                gains,
+                command: Command::Position {
+                    position: 0.0,
+                    velocity: 0.0,
+                },
+                reference: None,
+            });
+        }
+        Actuators { drives }
+    }
+
+    /// The index of the joint named `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.drives.iter().position(|d| d.name == name)
+    }
+
+    /// Position and velocity of drive `i` now.
+    pub fn state(&self, world: &PhysicsWorld, i: usize) -> JointState {
+        let d = &self.drives[i];
+        let Some((multibody, link)) = world.multibody_joints.get(d.handle) else {
+            return JointState::default();
+        };
+        let Some(link) = multibody.link(link) else {
+            return JointState::default();
+        };
+        let coord = if d.linear { 0 } else { 3 };
+        JointState {
+            position: link.joint().coords()[coord] as f64,
+            velocity: multibody
+                .generalized_velocity()
+                .get(link.assembly_id())
+                .copied()
+                .unwrap_or(0.0) as f64,
+        }
+    }
+
+    /// Holds every joint where it is now (the initial pose).
+    pub fn hold_current(&mut self, world: &PhysicsWorld) {
+        for i in 0..self.drives.len() {
+            let position = self.state(world, i).position;
+            self.drives[i].command = Command::Position {
+                position,
+                velocity: 0.0,
+            };
+            self.drives[i].reference = None;
+        }
+    }
+
+    /// Hands every command to rapier's joint motors for the next step of
+    /// `dt` seconds; effort commands become forces on the joint's two links.
+    /// Call it after the granular forces are applied (which reset the links'
+    /// user forces) and before the step.
+    pub fn apply(&mut self, world: &mut PhysicsWorld, dt: f64) {
+        for i in 0..self.drives.len() {
+            let state = self.state(world, i);
+            let d = &mut self.drives[i];
+            let vmax = d.velocity_limit;
+            // The reference this step, rate limited.
+            let (position, velocity, gains) = match d.command {
+                Command::Position { position, velocity } => {
+                    let (last, _) = d.reference.unwrap_or((state.position, 0.0));
+                    let step = (position - last).clamp(-vmax * dt, vmax * dt);
+                    let velocity = velocity.clamp(-vmax, vmax);
+                    (last + step, velocity, d.gains)
+                }
+                Command::Velocity(v) => {
+                    let v = v.clamp(-vmax, vmax);
+                    let (last, _) = d.reference.unwrap_or((state.position, 0.0));
+                    (last + v * dt, v, d.gains)
+                }
+                Command::Effort(_) | Command::Free => {
+                    d.reference = None;
+                    (
+                        state.position,
+                        0.0,
+                        Gains {
+                            stiffness: 0.0,
+                            damping: 0.0,
+                        },
+                    )
+                }
+            };
+            if matches!(d.command, Command::Position { .. } | Command::Velocity(_)) {
+                d.reference = Some((position, velocity));
+            }
+            let axis = d.axis();
+            let max_force = if d.effort_limit.is_finite() {
+                d.effort_limit as f32
+            } else {
+                f32::MAX
+            };
+            let effort = match d.command {
+                Command::Effort(e) => e.clamp(-d.effort_limit, d.effort_limit),
+                _ => 0.0,
+            };
+            let linear = d.linear;
+            let Some((multibody, link_id)) = world.multibody_joints.get_mut(d.handle) else {
+                continue;
+            };
+            let Some(link) = multibody.link_mut(link_id) else {
+                continue;
+            };
+            let child = link.rigid_body_handle();
+            let parent = link.parent_id();
+            link.joint
+                .data
+                .set_motor_model(axis, MotorModel::ForceBased)
+                .set_motor(
+                    axis,
+                    position as f32,
+                    velocity as f32,
+                    gains.stiffness as f32,
+                    gains.damping as f32,
+                )
+                .set_motor_max_force(axis, max_force);
+            // The joint axis in the world: the child's joint frame x axis.
+            let frame = link.joint.data.local_frame2;
+            let parent_body = parent
+                .and_then(|p| multibody.link(p))
+                .map(|l| l.rigid_body_handle());
+            if effort != 0.0 {
+                let Some(body) = world.bodies.get(child) else {
+                    continue;
+                };
+                let axis_world = (body.position().rotation * frame.rotation) * Vector::X;
+                let anchor = body.position() * frame.translation;
+                let push = axis_world * effort as f32;
+                let apply = |world: &mut PhysicsWorld, handle, sign: f32| {
+                    if let Some(b) = world.bodies.get_mut(handle) {
+                        if linear {
+                            b.add_force_at_point(push * sign, anchor, true);
+                        } else {
+                            b.add_torque(push * sign, true);
+                        }
+                    }
+                };
+                apply(world, child, 1.0);
+                if let Some(p) = parent_body {
+                    apply(world, p, -1.0);
+                }
+            }
+        }
+    }
+
+    /// The effort each drive exerted over the last step (N m or N), as the
+    /// servo law at the end-of-step state (what rapier's implicit motor
+    /// solves for), clamped to the effort limit; effort commands as given.
+    pub fn efforts(&self, world: &PhysicsWorld) -> Vec<f64> {
+        (0..self.drives.len())
+            .map(|i| {
+                let d = &self.drives[i];
+                match (d.command, d.reference) {
+                    (Command::Effort(e), _) => e.clamp(-d.effort_limit, d.effort_limit),
+                    (Command::Free, _) | (_, None) => 0.0,
+                    (_, Some((position, velocity))) => {
+                        let s = self.state(world, i);
+                        (d.gains.stiffness * (position - s.position)
+                            + d.gains.damping * (velocity - s.velocity))
+                            .clamp(-d.effort_limit, d.effort_limit)
+                    }
+                }
+            })
+            .collect()
+    }
+}
