@@ -28,7 +28,7 @@ use sandsim_rapier::GranularForces;
 use sandsim_urdf::actuators::{Actuators, Gains};
 use sandsim_urdf::controllers::{Controller, Gait};
 use sandsim_urdf::urdf_rs::JointType;
-use sandsim_urdf::{describe, RobotDescription};
+use sandsim_urdf::{describe, RobotDescription, UrdfError};
 use serde::Deserialize;
 use serde_json::{json, Value};
 
@@ -269,8 +269,19 @@ pub(crate) fn parse(raw: Vec<RawRobot>, dir: &Path, fail: Fail) -> Result<Vec<Ro
             )?;
             resolution.links.push((l.links.clone(), edge));
         }
-        let description = describe(&urdf, &r.feet, &packages(dir), resolution)
-            .map_err(|e| fail(at("urdf"), e.to_string()))?;
+        let description = describe(&urdf, &r.feet, &packages(dir), resolution).map_err(|e| {
+            // The field at fault: the pattern's list, else the URDF itself.
+            let field = match &e {
+                UrdfError::NoMatch {
+                    what: "resolution", ..
+                } => "link_resolution",
+                UrdfError::NoMatch { .. } | UrdfError::FootWithoutCollision { .. } => "feet",
+                UrdfError::BadPattern { pattern, .. } if r.feet.contains(pattern) => "feet",
+                UrdfError::BadPattern { .. } => "link_resolution",
+                _ => "urdf",
+            };
+            fail(at(field), e.to_string())
+        })?;
         let name = r
             .name
             .clone()

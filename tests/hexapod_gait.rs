@@ -1,0 +1,51 @@
+//! The hexapod's tripod gait (worlds/hexapod.toml) carries it forward on the
+//! sand, and on a weaker medium (lower alpha mu rho) its legs sink deeper.
+use sandsim::run::simulate;
+use sandsim_acceptance::{robot_scene, robot_table};
+
+/// Distance travelled (m), forward displacement (m) and the mean depth of the
+/// feet's lowest points over the run (m), on a medium of `alpha`.
+fn walk(alpha: f64) -> (f64, f64, f64) {
+    let mut scene = robot_scene(&robot_table("hexapod"), "", 1e-3, 5.0);
+    let p = scene.medium.params().clone();
+    scene.medium = sandsim_law::MediumParams { alpha, ..p }.validate().unwrap();
+    let run = simulate(&scene, false).unwrap();
+    let r = &run.robots[0];
+    // Where the feet are in the sand: the deepest foot of each sample.
+    let depth = r
+        .samples
+        .iter()
+        .map(|s| {
+            s.feet
+                .iter()
+                .map(|f| f.depth)
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .sum::<f64>()
+        / r.samples.len() as f64;
+    eprintln!(
+        "alpha {alpha}: moved {:.4} m ({:.4} m forward, {:.4} m/s), deepest foot {depth:.4} m on average, cost of transport {:?}",
+        r.distance,
+        r.final_position.x - r.start_position.x,
+        r.mean_speed,
+        r.cost_of_transport
+    );
+    (r.distance, r.final_position.x - r.start_position.x, depth)
+}
+
+#[test]
+fn the_tripod_gait_walks_forward_and_sinks_deeper_in_weaker_sand() {
+    let (distance, forward, depth) = walk(35.0);
+    // 4.5 s of gait at one stride a second: measured 1.49 m (0.33 m/s); an
+    // open-loop tripod gait also yaws, so ask for most of it to be forward.
+    assert!(distance > 1.0, "moved only {distance} m");
+    assert!(
+        forward > 0.8 * distance,
+        "forward {forward} of {distance} m"
+    );
+    let (_, _, weak_depth) = walk(20.0);
+    assert!(
+        weak_depth > depth * 1.1,
+        "weaker sand: feet {weak_depth} m deep against {depth} m"
+    );
+}

@@ -1,0 +1,24 @@
+//! Two identical runs of a robot world give bit-identical outputs: the same
+//! summary, CSV files and plots, byte for byte.
+use sandsim::run::{simulate, write_outputs};
+use sandsim_acceptance::{robot_scene, robot_table};
+
+#[test]
+fn two_runs_of_the_trotting_quadruped_are_bit_identical() {
+    let scene = robot_scene(&robot_table("quadruped"), "", 1e-3, 2.0);
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("robot_reruns");
+    let _ = std::fs::remove_dir_all(&out);
+    let mut files = Vec::new();
+    for run in ["a", "b"] {
+        let result = simulate(&scene, false).unwrap();
+        let written = write_outputs(&result, &scene.medium, &out.join(run)).unwrap();
+        files.push(written);
+    }
+    assert_eq!(files[0].len(), files[1].len());
+    assert!(files[0].iter().any(|p| p.ends_with("robot_quadruped.csv")));
+    for (a, b) in files[0].iter().zip(&files[1]) {
+        assert_eq!(a.file_name(), b.file_name());
+        let (x, y) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+        assert!(x == y, "{} and {} differ", a.display(), b.display());
+    }
+}

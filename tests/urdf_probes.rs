@@ -1,0 +1,49 @@
+//! The paper's probes as URDF robots (worlds/probes_urdf.toml), lowered by a
+//! velocity servo, feel the paper's quasi-static F(z) at every depth: the
+//! robot path (URDF feet, multibody joint, servo, constraint-following plugin)
+//! gives the law's force, as the plain kinematic bodies do.
+use sandsim::run::simulate;
+use sandsim::scene;
+use sandsim_law::analytic::Intruder;
+
+#[test]
+fn each_lowered_probe_feels_the_papers_force() {
+    let s = scene::load(&sandsim_acceptance::repo().join("worlds/probes_urdf.toml")).unwrap();
+    let run = simulate(&s, false).unwrap();
+    let k = s.medium.pressure_gradient();
+    for r in &run.robots {
+        let intruder = match r.name.as_str() {
+            "sphere" => Intruder::Sphere { radius: 0.0254 },
+            "cylinder" => Intruder::Cylinder {
+                radius: 0.0127,
+                height: 0.1,
+            },
+            "cone" => Intruder::Cone {
+                half_angle: 30f64.to_radians(),
+                height: 0.05,
+            },
+            other => panic!("unexpected robot {other}"),
+        };
+        let mut worst: f64 = 0.0;
+        let mut pairs = r.samples.windows(2).filter(|w| w[0].feet[0].depth > 0.005);
+        let count = pairs.clone().count();
+        assert!(count > 1000, "{}: {count} samples in the sand", r.name);
+        for w in pairs.by_ref() {
+            // The force of a step was evaluated at the pose the step started from.
+            let depth = w[0].feet[0].depth;
+            let exact = intruder.force(s.medium.law(), k, depth);
+            worst = worst.max((w[1].feet[0].force.z / exact - 1.0).abs());
+        }
+        eprintln!(
+            "{}: worst relative error of F(z) below 5 mm: {worst:.2e}",
+            r.name
+        );
+        // Measured 1.0e-3 / 6.8e-4 / 1.5e-3. Two errors add up: the facet
+        // mesh (sphere R/50, cone 96-gon: 3.5e-4 and ~2e-4 in the kinematic
+        // lowering test) and the depth the force is paired with: the plugin
+        // evaluates at a pose predicted within the step, up to one step's
+        // travel v dt = 1e-5 m away, 2e-3 of 5 mm (times the force's power of
+        // z: 1 for the cylinder, up to 3 for the cone's tip).
+        assert!(worst < 5e-3, "{}: {worst}", r.name);
+    }
+}
