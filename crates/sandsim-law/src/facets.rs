@@ -65,7 +65,23 @@ pub(crate) struct Hot {
     /// Q_k = (J e_k) x n for k = x, y, z, m^4: `q[3 k + c]` is component c of Q_k,
     /// so that `(J u) x n = sum_k u_k Q_k`.
     pub q: [Vec<f64>; 9],
+    /// Vertex spread E = sum over the vertices of d d^T (d = vertex - centroid),
+    /// m^2 (xx, yy, zz, xy, xz, yz): along any unit direction a, every vertex
+    /// lies within sqrt(a^T E a) of the centroid. Tighter than `radius` for
+    /// slivers, which the kernel then keeps on its fast path.
+    pub exx: Vec<f64>,
+    pub eyy: Vec<f64>,
+    pub ezz: Vec<f64>,
+    pub exy: Vec<f64>,
+    pub exz: Vec<f64>,
+    pub eyz: Vec<f64>,
+    /// Bounding sphere `[x, y, z, r]` (m) of each run of [`GROUP`] consecutive
+    /// facets: a run wholly above the surface is skipped by the kernel.
+    pub groups: Vec<[f64; 4]>,
 }
+
+/// Facets per bounding group (a multiple of every lane width).
+pub(crate) const GROUP: usize = 64;
 
 impl FacetMesh {
     /// Prepares `mesh` (see [`TriMesh::prepare`]) and precomputes the facet data.
@@ -155,6 +171,13 @@ impl FacetMesh {
                     hot.q[3 * k + comp].push(qk[comp]);
                 }
             }
+            let e = |a: usize, b: usize| d[0][a] * d[0][b] + d[1][a] * d[1][b] + d[2][a] * d[2][b];
+            hot.exx.push(e(0, 0));
+            hot.eyy.push(e(1, 1));
+            hot.ezz.push(e(2, 2));
+            hot.exy.push(e(0, 1));
+            hot.exz.push(e(0, 2));
+            hot.eyz.push(e(1, 2));
             hot.jxx.push(j(0, 0));
             hot.jyy.push(j(1, 1));
             hot.jzz.push(j(2, 2));
@@ -166,6 +189,22 @@ impl FacetMesh {
             total_area += area;
         }
         debug_assert!(skipped <= report.kept_degenerate);
+        hot.groups = (0..hot.area.len())
+            .step_by(GROUP)
+            .map(|start| {
+                let end = (start + GROUP).min(hot.area.len());
+                let count = (end - start) as f64;
+                let c = (start..end).fold(Vector3::zeros(), |a, i| {
+                    a + Vector3::new(hot.cx[i], hot.cy[i], hot.cz[i])
+                }) / count;
+                let r = (start..end)
+                    .map(|i| {
+                        (Vector3::new(hot.cx[i], hot.cy[i], hot.cz[i]) - c).norm() + hot.radius[i]
+                    })
+                    .fold(0.0, f64::max);
+                [c.x, c.y, c.z, r]
+            })
+            .collect();
         let mut aabb_min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
         let mut aabb_max = -aabb_min;
         for p in &mesh.vertices {

@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
-use crate::facets::FacetMesh;
+use crate::facets::{FacetMesh, GROUP};
 
 /// The compiled variants of the lane loop.
 #[doc(hidden)]
@@ -57,7 +57,6 @@ pub(crate) struct LaneFrame {
     pub h0: f64,
     pub v: [f64; 3],
     pub w: [f64; 3],
-    pub w_norm: f64,
     pub thr: f64,
 }
 
@@ -125,7 +124,7 @@ fn lanes<const L: usize, const FUSED: bool>(
     let [ux, uy, uz] = f.u;
     let [vx, vy, vz] = f.v;
     let [wx, wy, wz] = f.w;
-    let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
+    let (h0, thr) = (f.h0, f.thr);
     let mut total = [0.0f64; 8];
     let chunks = n / L;
     let mut block = 0;
@@ -145,16 +144,39 @@ fn lanes<const L: usize, const FUSED: bool>(
         for ch in block..end {
             let base = ch * L;
             let mut lane_slow = [false; L];
+            // A group of facets wholly above the surface adds exactly nothing.
+            let [gx, gy, gz, gr] = h.groups[base / GROUP];
+            if h0 - madd::<FUSED>(ux, gx, madd::<FUSED>(uy, gy, uz * gz)) + gr < 0.0 {
+                lane_flags[ch - block] = lane_slow;
+                continue;
+            }
             // Slices of exactly L elements let the compiler drop bounds checks.
             let s = base..base + L;
             let (cx, cy, cz) = (&h.cx[s.clone()], &h.cy[s.clone()], &h.cz[s.clone()]);
             let (nx, ny, nz) = (&h.nx[s.clone()], &h.ny[s.clone()], &h.nz[s.clone()]);
             let (mx, my, mz) = (&h.mx[s.clone()], &h.my[s.clone()], &h.mz[s.clone()]);
-            let (area, rad) = (&h.area[s.clone()], &h.radius[s.clone()]);
+            let area = &h.area[s.clone()];
+            let (exx, eyy, ezz) = (&h.exx[s.clone()], &h.eyy[s.clone()], &h.ezz[s.clone()]);
+            let (exy, exz, eyz) = (&h.exy[s.clone()], &h.exz[s.clone()], &h.eyz[s.clone()]);
             let q: [&[f64]; 9] = std::array::from_fn(|k| &h.q[k][s.clone()]);
             for j in 0..L {
                 let zc = h0 - madd::<FUSED>(ux, cx[j], madd::<FUSED>(uy, cy[j], uz * cz[j]));
-                let r = rad[j];
+                // a^T E a: how far the vertices spread along a, squared.
+                let quad = |ax: f64, ay: f64, az: f64| {
+                    let xx = madd::<FUSED>(
+                        exx[j] * ax,
+                        ax,
+                        madd::<FUSED>(eyy[j] * ay, ay, ezz[j] * az * az),
+                    );
+                    let xy = madd::<FUSED>(
+                        exy[j] * ax,
+                        ay,
+                        madd::<FUSED>(exz[j] * ax, az, eyz[j] * ay * az),
+                    );
+                    madd::<FUSED>(2.0, xy, xx)
+                };
+                // Vertex depths lie within sqrt(u^T E u) of the centroid's.
+                let depth2 = quad(ux, uy, uz);
                 let sc = madd::<FUSED>(
                     nx[j],
                     vx,
@@ -168,11 +190,19 @@ fn lanes<const L: usize, const FUSED: bool>(
                         ),
                     ),
                 );
-                let spread = wn * r;
-                let full = zc - r >= 0.0;
-                let emerged = zc + r <= 0.0;
-                let lead = sc - spread > thr;
-                let trail = sc + spread <= thr;
+                // Across the facet the normal speed varies as d . (n x w) for
+                // a vertex offset d: by at most sqrt(a^T E a), a = n x w.
+                let (ax, ay, az) = (
+                    madd::<FUSED>(ny[j], wz, -(nz[j] * wy)),
+                    madd::<FUSED>(nz[j], wx, -(nx[j] * wz)),
+                    madd::<FUSED>(nx[j], wy, -(ny[j] * wx)),
+                );
+                let spread2 = quad(ax, ay, az);
+                let ahead = sc - thr;
+                let full = (zc >= 0.0) & (zc * zc >= depth2);
+                let emerged = (zc <= 0.0) & (zc * zc >= depth2);
+                let lead = (ahead > 0.0) & (ahead * ahead > spread2);
+                let trail = (ahead <= 0.0) & (ahead * ahead >= spread2);
                 let is_fast = full & lead;
                 lane_slow[j] = !(emerged | (full & (lead | trail)));
                 let one = if is_fast { 1.0 } else { 0.0 };
@@ -223,7 +253,7 @@ fn lanes<const L: usize, const FUSED: bool>(
         let sc =
             h.nx[i] * vx + h.ny[i] * vy + h.nz[i] * vz + h.mx[i] * wx + h.my[i] * wy + h.mz[i] * wz;
         let full = zc - r >= 0.0;
-        if full && sc - wn * r > thr {
+        if full && leads(h, f, i, sc) {
             let wgt = h.area[i] * zc;
             let corr: [f64; 3] =
                 std::array::from_fn(|c| ux * h.q[c][i] + uy * h.q[3 + c][i] + uz * h.q[6 + c][i]);
@@ -260,10 +290,23 @@ fn needs_slow(h: &crate::facets::Hot, f: &LaneFrame, i: usize) -> bool {
         + h.mx[i] * f.w[0]
         + h.my[i] * f.w[1]
         + h.mz[i] * f.w[2];
-    let spread = f.w_norm * r;
     let full = zc - r >= 0.0;
     let emerged = zc + r <= 0.0;
-    let lead = sc - spread > f.thr;
-    let trail = sc + spread <= f.thr;
+    let (lead, trail) = classify(h, f, i, sc);
     !(emerged | (full & (lead | trail)))
+}
+
+/// Whether facet `i`, of centroid normal speed `sc`, leads wholly and
+/// whether it trails wholly: its normal speed varies across it by at most
+/// `r |n x w|`.
+#[inline(always)]
+fn classify(h: &crate::facets::Hot, f: &LaneFrame, i: usize, sc: f64) -> (bool, bool) {
+    let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
+    let spread = h.radius[i] * n.cross(&Vector3::from(f.w)).norm();
+    (sc - spread > f.thr, sc + spread <= f.thr)
+}
+
+#[inline(always)]
+fn leads(h: &crate::facets::Hot, f: &LaneFrame, i: usize, sc: f64) -> bool {
+    classify(h, f, i, sc).0
 }

@@ -37,7 +37,8 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, MultibodyJointHandle, PhysicsWorld, RigidBodyHandle,
+    ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode,
+    MultibodyJointHandle, PhysicsWorld, RigidBodyHandle,
 };
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use regex::Regex;
@@ -47,6 +48,18 @@ use sandsim_rapier::GranularForces;
 
 pub use rapier3d_urdf::urdf_rs;
 use urdf_rs::Geometry;
+
+/// Most vertices of the convex hull that stands for a mesh collision shape
+/// in rapier's contacts.
+pub const HULL_VERTICES_MAX: usize = 96;
+
+/// Collision groups of a robot's collision shapes: they collide with
+/// everything but robot links (no self-collision, no robot-robot contact).
+pub const ROBOT_GROUPS: InteractionGroups = InteractionGroups::new(
+    Group::GROUP_32,
+    Group::ALL.difference(Group::GROUP_32),
+    InteractionTestMode::And,
+);
 
 /// What is wrong with a robot description.
 #[derive(Debug, thiserror::Error)]
@@ -366,17 +379,42 @@ impl RobotDescription {
                     .iter()
                     .map(|p| vector_to_rapier(&p.coords))
                     .collect();
-                let hull = ColliderBuilder::convex_hull(&points).ok_or_else(|| {
-                    UrdfError::MeshUnreadable {
-                        file: self.urdf.clone(),
-                        link: link.name.clone(),
-                        path: PathBuf::new(),
-                        message: "its convex hull is degenerate (flat or too few points)".into(),
+                let degenerate = || UrdfError::MeshUnreadable {
+                    file: self.urdf.clone(),
+                    link: link.name.clone(),
+                    path: PathBuf::new(),
+                    message: "its convex hull is degenerate (flat or too few points)".into(),
+                };
+                let mut hull = ColliderBuilder::convex_hull(&points).ok_or_else(degenerate)?;
+                // Rapier bounds a hull by scanning all its vertices every step:
+                // a fine mesh's hull is replaced by the hull of an even subset
+                // of its vertices (a slightly smaller contact shape).
+                let corners: Vec<_> = hull
+                    .shape
+                    .as_convex_polyhedron()
+                    .map(|c| c.points().to_vec())
+                    .unwrap_or_default();
+                if corners.len() > HULL_VERTICES_MAX {
+                    let stride = corners.len().div_ceil(HULL_VERTICES_MAX);
+                    let subset: Vec<_> = corners.iter().step_by(stride).copied().collect();
+                    if let Some(coarse) = ColliderBuilder::convex_hull(&subset) {
+                        hull = coarse;
                     }
-                })?;
-                world
-                    .colliders
-                    .insert_with_parent(hull.density(0.0), body, &mut world.bodies);
+                }
+                world.colliders.insert_with_parent(
+                    hull.density(0.0).collision_groups(ROBOT_GROUPS),
+                    body,
+                    &mut world.bodies,
+                );
+            }
+        }
+        // No self-collision: the loader's primitives join the group too.
+        for body in links.iter().flatten() {
+            let own: Vec<ColliderHandle> = world.bodies[*body].colliders().to_vec();
+            for c in own {
+                if let Some(c) = world.colliders.get_mut(c) {
+                    c.set_collision_groups(ROBOT_GROUPS);
+                }
             }
         }
         let mut feet = Vec::new();
@@ -387,8 +425,13 @@ impl RobotDescription {
             })?;
             let mut colliders = Vec::new();
             for part in &foot.parts {
+                // A carrier for the granular force: it takes part in no
+                // contact or intersection test.
                 let handle = world.colliders.insert_with_parent(
-                    ColliderBuilder::ball(1e-3).sensor(true).density(0.0),
+                    ColliderBuilder::ball(1e-3)
+                        .sensor(true)
+                        .density(0.0)
+                        .collision_groups(InteractionGroups::none()),
                     body,
                     &mut world.bodies,
                 );

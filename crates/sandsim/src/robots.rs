@@ -20,9 +20,8 @@
 
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
-use sandsim_law::FacetMesh;
 use sandsim_rapier::adapter::isometry_from_rapier;
 use sandsim_rapier::GranularForces;
 use sandsim_urdf::actuators::{Actuators, Gains};
@@ -629,7 +628,8 @@ impl RobotRun {
 
 struct LiveFoot {
     body: RigidBodyHandle,
-    parts: Vec<FacetMesh>,
+    /// Convex-hull vertices of the foot's parts, link frame, m.
+    hull: Vec<Point3<f64>>,
     run: FootRun,
 }
 
@@ -646,13 +646,43 @@ pub(crate) struct LiveRobot {
     g: f64,
 }
 
-/// Depth below `surface` of the lowest point of `parts` at `pose`, m.
-fn lowest_depth(parts: &[FacetMesh], pose: &Isometry3<f64>, surface: f64) -> f64 {
+/// Depth below `surface` of the lowest of `points` (link frame) at `pose`, m.
+fn lowest_depth(points: &[Point3<f64>], pose: &Isometry3<f64>, surface: f64) -> f64 {
     let down = pose.rotation.inverse() * -Vector3::z();
-    parts
+    let reach = points
         .iter()
-        .map(|p| surface - (pose.translation.vector.z - p.support(&down)))
-        .fold(f64::NEG_INFINITY, f64::max)
+        .map(|p| p.coords.dot(&down))
+        .fold(f64::NEG_INFINITY, f64::max);
+    surface - (pose.translation.vector.z - reach)
+}
+
+/// The vertices of `mesh` that lie on its convex hull (the only candidates
+/// for its lowest point), exactly as given; all of them if the hull fails.
+fn hull_vertices(mesh: &sandsim_law::TriMesh) -> Vec<Point3<f64>> {
+    let key = |p: &Point3<f64>| [p.x as f32, p.y as f32, p.z as f32].map(f32::to_bits);
+    let points: Vec<_> = mesh
+        .vertices
+        .iter()
+        .map(|p| rapier3d::prelude::Vector::new(p.x as f32, p.y as f32, p.z as f32))
+        .collect();
+    let Ok((hull, _)) = rapier3d::parry::transformation::try_convex_hull(&points) else {
+        return mesh.vertices.clone();
+    };
+    let on_hull: std::collections::HashSet<[u32; 3]> = hull
+        .iter()
+        .map(|v| [v.x, v.y, v.z].map(f32::to_bits))
+        .collect();
+    let kept: Vec<Point3<f64>> = mesh
+        .vertices
+        .iter()
+        .filter(|p| on_hull.contains(&key(p)))
+        .copied()
+        .collect();
+    if kept.is_empty() {
+        mesh.vertices.clone()
+    } else {
+        kept
+    }
 }
 
 impl LiveRobot {
@@ -746,15 +776,10 @@ impl LiveRobot {
             .ok_or_else(|| fail("urdf", "the robot has no links".into()))?;
         let mut feet = Vec::new();
         for (foot, h) in robot.description.feet.iter().zip(&handles.feet) {
-            let parts = foot
-                .parts
-                .iter()
-                .map(|m| FacetMesh::new(m.clone()))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| fail("feet", format!("link {:?}: {e}", foot.link)))?;
+            let hull: Vec<Point3<f64>> = foot.parts.iter().flat_map(hull_vertices).collect();
             feet.push(LiveFoot {
                 body: h.body,
-                parts,
+                hull,
                 run: FootRun {
                     link: foot.link.clone(),
                     final_depth: f64::NEG_INFINITY,
@@ -824,7 +849,7 @@ impl LiveRobot {
         let mut feet = Vec::with_capacity(self.feet.len());
         for f in &mut self.feet {
             let pose = isometry_from_rapier(world.bodies[f.body].position());
-            let depth = lowest_depth(&f.parts, &pose, surface);
+            let depth = lowest_depth(&f.hull, &pose, surface);
             let force = sand
                 .body_wrench(f.body)
                 .map_or_else(Vector3::zeros, |w| w.force);
