@@ -13,7 +13,7 @@ use std::sync::atomic::{AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
-use crate::facets::{FacetMesh, GROUP};
+use crate::facets::{FacetMesh, Hot, GROUP};
 
 /// The compiled variants of the lane loop.
 #[doc(hidden)]
@@ -57,6 +57,7 @@ pub(crate) struct LaneFrame {
     pub h0: f64,
     pub v: [f64; 3],
     pub w: [f64; 3],
+    pub w_norm: f64,
     pub thr: f64,
 }
 
@@ -124,7 +125,7 @@ fn lanes<const L: usize, const FUSED: bool>(
     let [ux, uy, uz] = f.u;
     let [vx, vy, vz] = f.v;
     let [wx, wy, wz] = f.w;
-    let (h0, thr) = (f.h0, f.thr);
+    let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
     let mut total = [0.0f64; 8];
     let chunks = n / L;
     let mut block = 0;
@@ -155,28 +156,11 @@ fn lanes<const L: usize, const FUSED: bool>(
             let (cx, cy, cz) = (&h.cx[s.clone()], &h.cy[s.clone()], &h.cz[s.clone()]);
             let (nx, ny, nz) = (&h.nx[s.clone()], &h.ny[s.clone()], &h.nz[s.clone()]);
             let (mx, my, mz) = (&h.mx[s.clone()], &h.my[s.clone()], &h.mz[s.clone()]);
-            let area = &h.area[s.clone()];
-            let (exx, eyy, ezz) = (&h.exx[s.clone()], &h.eyy[s.clone()], &h.ezz[s.clone()]);
-            let (exy, exz, eyz) = (&h.exy[s.clone()], &h.exz[s.clone()], &h.eyz[s.clone()]);
+            let (area, rad) = (&h.area[s.clone()], &h.radius[s.clone()]);
             let q: [&[f64]; 9] = std::array::from_fn(|k| &h.q[k][s.clone()]);
             for j in 0..L {
                 let zc = h0 - madd::<FUSED>(ux, cx[j], madd::<FUSED>(uy, cy[j], uz * cz[j]));
-                // a^T E a: how far the vertices spread along a, squared.
-                let quad = |ax: f64, ay: f64, az: f64| {
-                    let xx = madd::<FUSED>(
-                        exx[j] * ax,
-                        ax,
-                        madd::<FUSED>(eyy[j] * ay, ay, ezz[j] * az * az),
-                    );
-                    let xy = madd::<FUSED>(
-                        exy[j] * ax,
-                        ay,
-                        madd::<FUSED>(exz[j] * ax, az, eyz[j] * ay * az),
-                    );
-                    madd::<FUSED>(2.0, xy, xx)
-                };
-                // Vertex depths lie within sqrt(u^T E u) of the centroid's.
-                let depth2 = quad(ux, uy, uz);
+                let r = rad[j];
                 let sc = madd::<FUSED>(
                     nx[j],
                     vx,
@@ -190,19 +174,11 @@ fn lanes<const L: usize, const FUSED: bool>(
                         ),
                     ),
                 );
-                // Across the facet the normal speed varies as d . (n x w) for
-                // a vertex offset d: by at most sqrt(a^T E a), a = n x w.
-                let (ax, ay, az) = (
-                    madd::<FUSED>(ny[j], wz, -(nz[j] * wy)),
-                    madd::<FUSED>(nz[j], wx, -(nx[j] * wz)),
-                    madd::<FUSED>(nx[j], wy, -(ny[j] * wx)),
-                );
-                let spread2 = quad(ax, ay, az);
-                let ahead = sc - thr;
-                let full = (zc >= 0.0) & (zc * zc >= depth2);
-                let emerged = (zc <= 0.0) & (zc * zc >= depth2);
-                let lead = (ahead > 0.0) & (ahead * ahead > spread2);
-                let trail = (ahead <= 0.0) & (ahead * ahead >= spread2);
+                let spread = wn * r;
+                let full = zc - r >= 0.0;
+                let emerged = zc + r <= 0.0;
+                let lead = sc - spread > thr;
+                let trail = sc + spread <= thr;
                 let is_fast = full & lead;
                 lane_slow[j] = !(emerged | (full & (lead | trail)));
                 let one = if is_fast { 1.0 } else { 0.0 };
@@ -239,7 +215,7 @@ fn lanes<const L: usize, const FUSED: bool>(
             if flag {
                 for (j, &s) in lanes.iter().enumerate() {
                     if s {
-                        slow(ch * L + j);
+                        recheck(h, f, ch * L + j, &mut total, slow);
                     }
                 }
             }
@@ -253,7 +229,7 @@ fn lanes<const L: usize, const FUSED: bool>(
         let sc =
             h.nx[i] * vx + h.ny[i] * vy + h.nz[i] * vz + h.mx[i] * wx + h.my[i] * wy + h.mz[i] * wz;
         let full = zc - r >= 0.0;
-        if full && leads(h, f, i, sc) {
+        if full && sc - wn * r > thr {
             let wgt = h.area[i] * zc;
             let corr: [f64; 3] =
                 std::array::from_fn(|c| ux * h.q[c][i] + uy * h.q[3 + c][i] + uz * h.q[6 + c][i]);
@@ -269,7 +245,7 @@ fn lanes<const L: usize, const FUSED: bool>(
             total[7] += 1.0;
         }
         if needs_slow(h, f, i) {
-            slow(i);
+            recheck(h, f, i, &mut total, slow);
         }
     }
     LaneSums {
@@ -280,8 +256,62 @@ fn lanes<const L: usize, const FUSED: bool>(
     }
 }
 
+/// A facet the lane test could not settle (its bounding radius straddles the
+/// surface or the leading line): tested again with its vertex spread, which
+/// is much tighter for slivers; what that settles is summed here as the lanes
+/// would, the rest goes to the exact slow path.
 #[inline(always)]
-fn needs_slow(h: &crate::facets::Hot, f: &LaneFrame, i: usize) -> bool {
+fn recheck(h: &Hot, f: &LaneFrame, i: usize, total: &mut [f64; 8], slow: &mut dyn FnMut(usize)) {
+    let [ux, uy, uz] = f.u;
+    let [wx, wy, wz] = f.w;
+    let spread = |a: [f64; 3]| {
+        let [x, y, z] = a;
+        h.exx[i] * x * x
+            + h.eyy[i] * y * y
+            + h.ezz[i] * z * z
+            + 2.0 * (h.exy[i] * x * y + h.exz[i] * x * z + h.eyz[i] * y * z)
+    };
+    let zc = f.h0 - (ux * h.cx[i] + uy * h.cy[i] + uz * h.cz[i]);
+    let depth2 = spread(f.u);
+    if zc <= 0.0 && zc * zc >= depth2 {
+        return; // wholly above the surface
+    }
+    if !(zc >= 0.0 && zc * zc >= depth2) {
+        slow(i); // straddles the surface
+        return;
+    }
+    let (nx, ny, nz) = (h.nx[i], h.ny[i], h.nz[i]);
+    let sc = nx * f.v[0] + ny * f.v[1] + nz * f.v[2] + h.mx[i] * wx + h.my[i] * wy + h.mz[i] * wz;
+    // The normal speed varies across the facet as d . (n x w).
+    let ahead = sc - f.thr;
+    let speed2 = spread([ny * wz - nz * wy, nz * wx - nx * wz, nx * wy - ny * wx]);
+    let trailing = ahead <= 0.0 && ahead * ahead >= speed2;
+    let leading = ahead > 0.0 && ahead * ahead > speed2;
+    if !(trailing || leading) {
+        slow(i); // partly leading
+        return;
+    }
+    // Wholly submerged: counted here unless the lanes' radius test did.
+    if zc - h.radius[i] < 0.0 {
+        total[7] += 1.0;
+    }
+    if leading {
+        // Wholly submerged and leading: the lanes' sum.
+        let wgt = h.area[i] * zc;
+        let corr: [f64; 3] =
+            std::array::from_fn(|c| ux * h.q[c][i] + uy * h.q[3 + c][i] + uz * h.q[6 + c][i]);
+        total[0] += wgt * nx;
+        total[1] += wgt * ny;
+        total[2] += wgt * nz;
+        total[3] += wgt * h.mx[i] - corr[0];
+        total[4] += wgt * h.my[i] - corr[1];
+        total[5] += wgt * h.mz[i] - corr[2];
+        total[6] += 1.0;
+    }
+}
+
+#[inline(always)]
+fn needs_slow(h: &Hot, f: &LaneFrame, i: usize) -> bool {
     let zc = f.h0 - (f.u[0] * h.cx[i] + f.u[1] * h.cy[i] + f.u[2] * h.cz[i]);
     let r = h.radius[i];
     let sc = h.nx[i] * f.v[0]
@@ -290,23 +320,10 @@ fn needs_slow(h: &crate::facets::Hot, f: &LaneFrame, i: usize) -> bool {
         + h.mx[i] * f.w[0]
         + h.my[i] * f.w[1]
         + h.mz[i] * f.w[2];
+    let spread = f.w_norm * r;
     let full = zc - r >= 0.0;
     let emerged = zc + r <= 0.0;
-    let (lead, trail) = classify(h, f, i, sc);
+    let lead = sc - spread > f.thr;
+    let trail = sc + spread <= f.thr;
     !(emerged | (full & (lead | trail)))
-}
-
-/// Whether facet `i`, of centroid normal speed `sc`, leads wholly and
-/// whether it trails wholly: its normal speed varies across it by at most
-/// `r |n x w|`.
-#[inline(always)]
-fn classify(h: &crate::facets::Hot, f: &LaneFrame, i: usize, sc: f64) -> (bool, bool) {
-    let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
-    let spread = h.radius[i] * n.cross(&Vector3::from(f.w)).norm();
-    (sc - spread > f.thr, sc + spread <= f.thr)
-}
-
-#[inline(always)]
-fn leads(h: &crate::facets::Hot, f: &LaneFrame, i: usize, sc: f64) -> bool {
-    classify(h, f, i, sc).0
 }

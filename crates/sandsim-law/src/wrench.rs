@@ -398,6 +398,7 @@ fn normal_law(
         h0: frame.h0,
         v: [frame.v.x, frame.v.y, frame.v.z],
         w: [frame.w.x, frame.w.y, frame.w.z],
+        w_norm: frame.w_norm,
         thr: frame.tol,
     };
     let h = &facets.hot;

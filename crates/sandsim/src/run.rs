@@ -650,7 +650,10 @@ fn file_stem(name: &str) -> String {
 }
 
 /// Writes `summary.json`, one CSV per body, `depth.svg` and one
-/// `force_<body>.svg` per body into `out`; returns the files written.
+/// `force_<body>.svg` per body, and per robot `robot_<robot>.csv` (base
+/// position and each foot's force and depth against time) and
+/// `feet_<robot>.svg` (each foot's vertical force against time) into `out`;
+/// returns the files written.
 pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut written = Vec::new();
@@ -779,6 +782,9 @@ pub fn write_outputs(result: &RunResult, medium: &Medium, out: &Path) -> Result<
             &series,
         )?;
         written.push(plot);
+    }
+    if result.bodies.is_empty() {
+        return Ok(written);
     }
     let depth_path = out.join("depth.svg");
     let series: Vec<Series> = result
