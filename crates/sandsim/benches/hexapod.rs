@@ -6,19 +6,21 @@
 //!
 //! `cargo bench -p sandsim --bench hexapod`
 //!
-//! Each round simulates 2 s of tripod gait (from t = 0) in both worlds,
-//! interleaved; the figures are medians over the rounds. The whole of `sandsim
-//! run`'s stepping is timed (granular forces, controller, rapier, recording),
-//! not the scene parsing.
+//! Each round simulates 1 s and 3 s of tripod gait (from t = 0) in both
+//! worlds, interleaved; the cost of a step is the difference of the two
+//! runs' times over the difference of their steps, so that building the
+//! world (convex hulls, facet meshes) is not counted. The whole of `sandsim
+//! run`'s stepping is timed (granular forces, controller, rapier, recording).
+//! The figures are medians over the rounds.
 use std::time::Instant;
 
 use sandsim::run::simulate;
 use sandsim::scene;
 
-fn world(in_air: bool) -> scene::Scene {
+fn world(in_air: bool, seconds: f64) -> scene::Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
     let mut text = std::fs::read_to_string(&path).unwrap();
-    text = text.replace("duration = 5.0 ", "duration = 2.0 ");
+    text = text.replace("duration = 5.0 ", &format!("duration = {seconds} "));
     text = text.replace("start = 0.5 ", "start = 0.0 ");
     if in_air {
         text = text.replace(
@@ -38,29 +40,37 @@ fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` runs it once, quickly.
     let quick = !std::env::args().any(|a| a == "--bench");
     let rounds = if quick { 1 } else { 7 };
-    let (walk, air) = (world(false), world(true));
-    let facets: usize = walk.robots[0]
+    let walk = [world(false, 1.0), world(false, 3.0)];
+    let air = [world(true, 1.0), world(true, 3.0)];
+    let facets: usize = walk[0].robots[0]
         .description
         .feet
         .iter()
         .map(|f| f.parts.iter().map(|p| p.triangles.len()).sum::<usize>())
         .sum();
+    // Steps per second of stepping alone: (steps of the long run - steps of
+    // the short one) / (time of the long run - time of the short one).
+    let rate = |worlds: &[scene::Scene; 2]| {
+        let mut steps = [0.0; 2];
+        let mut times = [0.0; 2];
+        for (k, w) in worlds.iter().enumerate() {
+            let t = Instant::now();
+            steps[k] = simulate(w, false).unwrap().steps as f64;
+            times[k] = t.elapsed().as_secs_f64();
+        }
+        (steps[1] - steps[0]) / (times[1] - times[0])
+    };
     let mut walking = Vec::new();
     let mut in_air = Vec::new();
     let mut ratios = Vec::new();
     for _ in 0..rounds {
-        let t = Instant::now();
-        let w = simulate(&walk, false).unwrap();
-        let tw = t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let a = simulate(&air, false).unwrap();
-        let ta = t.elapsed().as_secs_f64();
-        walking.push(w.steps as f64 / tw);
-        in_air.push(a.steps as f64 / ta);
-        ratios.push(tw / ta);
+        let (w, a) = (rate(&walk), rate(&air));
+        walking.push(w);
+        in_air.push(a);
+        ratios.push(a / w);
     }
     let (sw, sa) = (median(walking), median(in_air));
-    let dt = walk.simulation.timestep;
+    let dt = walk[0].simulation.timestep;
     println!(
         "hexapod, {facets} foot facets ({} per leg), dt {dt} s, one core:",
         facets / 6

@@ -160,3 +160,48 @@ fn a_body_that_never_reaches_the_sand_still_gets_its_outputs() {
     );
     assert!(dir.join("out/force_lid.svg").exists());
 }
+
+#[test]
+fn a_robot_world_reports_each_robot_and_writes_its_foot_forces() {
+    let world = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/quadruped.toml");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_quadruped");
+    let _ = std::fs::remove_dir_all(&out);
+    let summary = run_json(&world, &out);
+    let robot = &summary["robots"][0];
+    assert_eq!(robot["name"], "quadruped");
+    let f = |k: &str| robot[k].as_f64().unwrap_or_else(|| panic!("{k}: {robot}"));
+    assert!((f("mass") - 2.32).abs() < 1e-9, "the URDF's inertials");
+    // 3.5 s of trot at two strides a second: measured 1.45 m.
+    assert!(
+        f("distance") > 0.5 && f("mean_speed") > 0.5 / 3.5,
+        "{robot}"
+    );
+    assert!(
+        f("mechanical_work") > 0.0 && f("cost_of_transport") > 0.0,
+        "{robot}"
+    );
+    // A trotting foot carries at least the weight shared by two feet at times.
+    assert!(f("peak_foot_force") > 2.32 * 9.81 / 2.0, "{robot}");
+    let feet = robot["feet"].as_array().unwrap();
+    let links: Vec<&str> = feet.iter().map(|x| x["link"].as_str().unwrap()).collect();
+    assert_eq!(links, ["shank_lf", "shank_rf", "shank_lh", "shank_rh"]);
+    for foot in feet {
+        let (last, max) = (
+            foot["final_depth"].as_f64().unwrap(),
+            foot["max_depth"].as_f64().unwrap(),
+        );
+        assert!(max > 0.0 && last <= max, "{foot}");
+    }
+    let csv = std::fs::read_to_string(out.join("robot_quadruped.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("time_s,base_x_m,base_y_m,base_z_m,shank_lf_fx_n"),
+        "{header}"
+    );
+    assert_eq!(
+        csv.lines().count(),
+        4001 + 1,
+        "every step and the start, plus the header"
+    );
+    assert!(out.join("feet_quadruped.svg").exists());
+}

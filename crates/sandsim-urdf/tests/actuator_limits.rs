@@ -1,0 +1,117 @@
+//! The actuators enforce the URDF's limits: a joint asked to go far moves no
+//! faster than its `limit velocity`, and pushes no harder than its `limit
+//! effort` (the probe leg's slide: 0.5 m/s, 50 N).
+use std::path::Path;
+
+use nalgebra::Isometry3;
+use rapier3d::prelude::*;
+use sandsim_law::Medium;
+use sandsim_rapier::GranularForces;
+use sandsim_urdf::actuators::{Actuators, Command, Gains};
+use sandsim_urdf::describe;
+
+struct Leg {
+    world: PhysicsWorld,
+    sand: GranularForces,
+    actuators: Actuators,
+    foot: RigidBodyHandle,
+}
+
+/// The probe leg with its base fixed `height` up (the foot 0.1 m lower), its
+/// slide servo stiff.
+fn leg(height: f64) -> Leg {
+    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
+    let robot = describe(
+        &robots.join("probes/probe_leg.urdf"),
+        &["foot".to_string()],
+        std::slice::from_ref(&robots),
+        None,
+    )
+    .unwrap();
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    world.integration_parameters.dt = 1e-3;
+    let mut sand = GranularForces::new(Medium::default());
+    let handles = robot
+        .insert(
+            &mut world,
+            &mut sand,
+            &Isometry3::translation(0.0, 0.0, height),
+            true,
+        )
+        .unwrap();
+    let gains = Gains {
+        stiffness: 1e5,
+        damping: 1e3,
+    };
+    let mut actuators = Actuators::new(&robot, &handles, gains);
+    actuators.hold_current(&world);
+    Leg {
+        world,
+        sand,
+        actuators,
+        foot: handles.feet[0].body,
+    }
+}
+
+fn step(l: &mut Leg) {
+    l.sand.apply(
+        &mut l.world.bodies,
+        &l.world.colliders,
+        &l.world.integration_parameters,
+        l.world.gravity,
+    );
+    l.actuators.apply(&mut l.world, 1e-3);
+    l.world.step();
+}
+
+#[test]
+fn the_velocity_limit_bounds_a_long_move() {
+    let mut l = leg(0.3);
+    assert_eq!(l.actuators.drives[0].velocity_limit, 0.5);
+    // 15 cm down (the slide's axis is +z: down is negative), asked at once.
+    l.actuators.drives[0].command = Command::Position {
+        position: -0.15,
+        velocity: 0.0,
+    };
+    let mut fastest: f64 = 0.0;
+    for _ in 0..600 {
+        step(&mut l);
+        fastest = fastest.max(l.actuators.state(&l.world, 0).velocity.abs());
+    }
+    let reached = l.actuators.state(&l.world, 0).position;
+    eprintln!("fastest {fastest:.5} m/s, reached {reached:.5} m");
+    // The reference moves at 0.5 m/s; the stiff servo follows it within 1 %.
+    assert!(fastest < 0.5 * 1.01, "{fastest} m/s");
+    assert!(
+        fastest > 0.5 * 0.9,
+        "it should move near its limit: {fastest}"
+    );
+    assert!((reached + 0.15).abs() < 1e-3, "{reached}");
+}
+
+#[test]
+fn the_effort_limit_bounds_a_push_into_the_sand() {
+    // The foot 5 cm deep; the slide reaches 20 cm further (its limit).
+    let mut l = leg(0.05);
+    assert_eq!(l.actuators.drives[0].effort_limit, 50.0);
+    // All the way down: 50 N stall the 2 cm pad some 19 cm deep (k = K pi
+    // R^2 = 255 N/m), before the slide's limit.
+    l.actuators.drives[0].command = Command::Position {
+        position: -0.2,
+        velocity: 0.0,
+    };
+    let mut strongest: f64 = 0.0;
+    for _ in 0..3000 {
+        step(&mut l);
+        strongest = strongest.max(l.actuators.efforts(&l.world)[0].abs());
+    }
+    let pushed = l.sand.body_wrench(l.foot).unwrap().force.z;
+    let weight = l.world.bodies[l.foot].mass() as f64 * 9.81;
+    eprintln!("strongest effort {strongest:.4} N, sand holds the foot with {pushed:.4} N");
+    assert!(strongest <= 50.0, "{strongest}");
+    // Stalled: the sand carries the servo's 50 N and the foot's weight
+    // (f32 forces: 1e-4).
+    assert!(((pushed - weight) / 50.0 - 1.0).abs() < 1e-4, "{pushed}");
+    assert!(l.actuators.state(&l.world, 0).position > -0.2 + 1e-3);
+}
