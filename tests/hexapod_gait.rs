@@ -1,12 +1,19 @@
 //! The hexapod's tripod gait (worlds/hexapod.toml) carries it forward on the
-//! sand, and on a weaker medium (lower alpha mu rho) its legs sink deeper.
+//! sand, and on a weaker medium (lower alpha mu rho, or an up-flow of air)
+//! its legs sink deeper.
 use sandsim::run::simulate;
 use sandsim_acceptance::{robot_scene, robot_table};
 
 /// Distance travelled (m), forward displacement (m) and the mean depth of the
-/// feet's lowest points over the run (m), on a medium of `alpha`.
-fn walk(alpha: f64) -> (f64, f64, f64) {
-    let mut scene = robot_scene(&robot_table("hexapod"), "", 1e-3, 5.0);
+/// feet's lowest points over the run (m), on a medium of `alpha` with an
+/// air flow `airflow` (U/Uc).
+fn walk(alpha: f64, airflow: f64) -> (f64, f64, f64) {
+    let mut scene = robot_scene(
+        &robot_table("hexapod"),
+        &format!("airflow = {airflow}"),
+        1e-3,
+        5.0,
+    );
     let p = scene.medium.params().clone();
     scene.medium = sandsim_law::MediumParams { alpha, ..p }.validate().unwrap();
     let run = simulate(&scene, false).unwrap();
@@ -24,7 +31,7 @@ fn walk(alpha: f64) -> (f64, f64, f64) {
         .sum::<f64>()
         / r.samples.len() as f64;
     eprintln!(
-        "alpha {alpha}: moved {:.4} m ({:.4} m forward, {:.4} m/s), deepest foot {depth:.4} m on average, cost of transport {:?}",
+        "alpha {alpha}, U/Uc {airflow}: moved {:.4} m ({:.4} m forward, {:.4} m/s), deepest foot {depth:.4} m on average, cost of transport {:?}",
         r.distance,
         r.final_position.x - r.start_position.x,
         r.mean_speed,
@@ -35,7 +42,7 @@ fn walk(alpha: f64) -> (f64, f64, f64) {
 
 #[test]
 fn the_tripod_gait_walks_forward_and_sinks_deeper_in_weaker_sand() {
-    let (distance, forward, depth) = walk(35.0);
+    let (distance, forward, depth) = walk(35.0, 0.0);
     // 4.5 s of gait at one stride a second: measured 1.49 m (0.33 m/s); an
     // open-loop tripod gait also yaws, so ask for most of it to be forward.
     assert!(distance > 1.0, "moved only {distance} m");
@@ -43,9 +50,13 @@ fn the_tripod_gait_walks_forward_and_sinks_deeper_in_weaker_sand() {
         forward > 0.8 * distance,
         "forward {forward} of {distance} m"
     );
-    let (_, _, weak_depth) = walk(20.0);
-    assert!(
-        weak_depth > depth * 1.1,
-        "weaker sand: feet {weak_depth} m deep against {depth} m"
-    );
+    // Measured 9.7 cm (alpha 20) and 9.5 cm (U/Uc 0.4) against 7.0 cm; a 10 %
+    // margin keeps the test about the direction, not the gait's details.
+    for (alpha, airflow) in [(20.0, 0.0), (35.0, 0.4)] {
+        let (_, _, weak_depth) = walk(alpha, airflow);
+        assert!(
+            weak_depth > depth * 1.1,
+            "alpha {alpha}, U/Uc {airflow}: feet {weak_depth} m deep against {depth} m"
+        );
+    }
 }
