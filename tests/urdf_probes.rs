@@ -39,11 +39,35 @@ fn each_lowered_probe_feels_the_papers_force() {
             r.name
         );
         // Measured 1.0e-3 / 6.8e-4 / 1.5e-3. Two errors add up: the facet
-        // mesh (sphere R/50, cone 96-gon: 3.5e-4 and ~2e-4 in the kinematic
-        // lowering test) and the depth the force is paired with: the plugin
+        // mesh (sphere and cylinder at R/50: 3.5e-4 and 6.7e-5; the cone's
+        // 96-gon ~2e-4) and the depth the force is paired with: the plugin
         // evaluates at a pose predicted within the step, up to one step's
         // travel v dt = 1e-5 m away, 2e-3 of 5 mm (times the force's power of
         // z: 1 for the cylinder, up to 3 for the cone's tip).
         assert!(worst < 5e-3, "{}: {worst}", r.name);
     }
+}
+
+#[test]
+fn at_its_initial_pose_a_probe_pressed_down_feels_the_papers_force() {
+    // The cylinder probe's flat bottom 2 cm deep (rig at 0.13 m, the bottom
+    // 0.15 m below it), as `sandsim force` reports it.
+    let table = "[[robots]]\nurdf = \"robots/probes/cylinder_probe.urdf\"\nposition = [0.0, 0.0, 0.13]\nfixed = true\nfeet = [\"probe\"]\n";
+    let s = sandsim_acceptance::robot_scene(table, "", 1e-3, 1.0);
+    let feet = s.robots[0].initial_feet(&s).unwrap();
+    let k = s.medium.pressure_gradient();
+    let exact = Intruder::Cylinder {
+        radius: 0.0127,
+        height: 0.1,
+    }
+    .force(s.medium.law(), k, 0.02);
+    let f = feet[0].wrench.force;
+    eprintln!(
+        "probe pressed 2 cm deep: {:.6e} N against {exact:.6e} N",
+        f.z
+    );
+    // Measured 6.6e-5 low: the default edge R/50 makes the bottom a 314-gon,
+    // whose area is (2 pi / 314)^2 / 6 = 6.7e-5 short of the disc's.
+    assert!((f.z / exact - 1.0).abs() < 1e-4, "{} vs {exact}", f.z);
+    assert!(f.x.abs() + f.y.abs() < 1e-9 * exact, "{f:?}");
 }

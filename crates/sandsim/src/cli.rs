@@ -220,8 +220,28 @@ fn force(world: &std::path::Path, json: bool) -> Result<(), Failure> {
         })?;
         out.push((body.name.clone(), e, facets.len()));
     }
+    let mut robots = Vec::new();
+    for robot in &scene.robots {
+        robots.push((robot.name.clone(), robot.initial_feet(&scene)?));
+    }
     let mut stdout = std::io::stdout().lock();
     if json {
+        let v3 = |v: &nalgebra::Vector3<f64>| json!([v.x, v.y, v.z]);
+        let robots: Vec<_> = robots
+            .iter()
+            .map(|(name, feet)| {
+                json!({
+                    "name": name,
+                    "feet": feet.iter().map(|f| json!({
+                        "link": f.link,
+                        "force": v3(&f.wrench.force),
+                        "torque": v3(&f.wrench.torque),
+                        "facets": f.facets,
+                        "submerged_facets": f.submerged,
+                    })).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
         let bodies: Vec<_> = out
             .iter()
             .map(|(name, e, n)| {
@@ -237,7 +257,8 @@ fn force(world: &std::path::Path, json: bool) -> Result<(), Failure> {
         writeln!(
             stdout,
             "{}",
-            serde_json::to_string_pretty(&json!({ "bodies": bodies })).context("json")?
+            serde_json::to_string_pretty(&json!({ "bodies": bodies, "robots": robots }))
+                .context("json")?
         )?;
     } else {
         writeln!(
@@ -253,6 +274,20 @@ fn force(world: &std::path::Path, json: bool) -> Result<(), Failure> {
                 "  {name}: F = [{:.6}, {:.6}, {:.6}] N, T = [{:.6}, {:.6}, {:.6}] N m, {} of {n} facets submerged",
                 f.x, f.y, f.z, t.x, t.y, t.z, e.stats.submerged_facets
             )?;
+        }
+        for (name, feet) in &robots {
+            writeln!(
+                stdout,
+                "  robot {name} (initial pose, each foot pressed straight down; torque about the link origin):"
+            )?;
+            for foot in feet {
+                let (f, t) = (foot.wrench.force, foot.wrench.torque);
+                writeln!(
+                    stdout,
+                    "    {}: F = [{:.6}, {:.6}, {:.6}] N, T = [{:.6}, {:.6}, {:.6}] N m, {} of {} facets submerged",
+                    foot.link, f.x, f.y, f.z, t.x, t.y, t.z, foot.submerged, foot.facets
+                )?;
+            }
         }
     }
     Ok(())

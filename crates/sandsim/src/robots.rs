@@ -22,6 +22,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
+use sandsim_law::FacetMesh;
 use sandsim_rapier::adapter::isometry_from_rapier;
 use sandsim_rapier::GranularForces;
 use sandsim_urdf::actuators::{Actuators, Gains};
@@ -533,6 +534,69 @@ impl Robot {
     pub fn field(&self) -> String {
         format!("robots[{}]", self.index)
     }
+
+    /// The granular wrench on each foot at the robot's initial pose (its
+    /// joints at zero), for the foot pressed straight down: the yield of the
+    /// quasi-static terms (no drag: nothing moves). Per foot: link name, the
+    /// wrench (N, N m about the link origin, world frame), facets, submerged
+    /// facets.
+    pub fn initial_feet(&self, scene: &Scene) -> Result<Vec<FootWrench>, SceneError> {
+        let fail = |field: &str, message: String| SceneError {
+            file: scene.file.clone(),
+            field: format!("{}.{field}", self.field()),
+            message,
+        };
+        let mut world = PhysicsWorld::new();
+        let mut sand = GranularForces::new(scene.medium.clone());
+        let handles = self
+            .description
+            .insert(&mut world, &mut sand, &self.world_from_root, true)
+            .map_err(|e| fail("urdf", e.to_string()))?;
+        let effects = scene
+            .medium
+            .effects()
+            .without(sandsim_law::Effect::InertialDrag);
+        let medium = scene
+            .medium
+            .with_effects(effects)
+            .map_err(|e| fail("urdf", e.to_string()))?;
+        let mut out = Vec::new();
+        for (foot, h) in self.description.feet.iter().zip(&handles.feet) {
+            let pose = isometry_from_rapier(world.bodies[h.body].position());
+            let mut total = sandsim_law::Wrench::zero(Point3::from(pose.translation.vector));
+            let (mut facets, mut submerged) = (0, 0);
+            for part in &foot.parts {
+                let mesh = FacetMesh::new(part.clone())
+                    .map_err(|e| fail("feet", format!("link {:?}: {e}", foot.link)))?;
+                let state = sandsim_law::BodyState::translating(pose, -Vector3::z());
+                let e = sandsim_law::try_evaluate(&medium, &mesh, &state)
+                    .map_err(|e| fail("position", format!("link {:?}: {e}", foot.link)))?;
+                total = total + e.wrench;
+                facets += mesh.len();
+                submerged += e.stats.submerged_facets;
+            }
+            out.push(FootWrench {
+                link: foot.link.clone(),
+                wrench: total,
+                facets,
+                submerged,
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// The granular wrench on a foot at a robot's initial pose.
+#[derive(Clone, Debug)]
+pub struct FootWrench {
+    /// Link name.
+    pub link: String,
+    /// Force (N) and torque about the link origin (N m), world frame.
+    pub wrench: sandsim_law::Wrench,
+    /// Facets of the foot's meshes.
+    pub facets: usize,
+    /// Of which wholly below the surface.
+    pub submerged: usize,
 }
 
 /// One recorded instant of a foot.
