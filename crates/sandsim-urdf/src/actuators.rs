@@ -14,7 +14,7 @@
 //! Units: revolute and continuous joints in rad, rad/s, N m, N m/rad and
 //! N m s/rad; prismatic joints in m, m/s, N, N/m and N s/m.
 
-use rapier3d::prelude::{JointAxis, MotorModel, MultibodyJointHandle, PhysicsWorld, Vector};
+use rapier3d::prelude::{JointAxis, MotorModel, MultibodyJointHandle, PhysicsWorld};
 
 use crate::urdf_rs::JointType;
 use crate::{RobotDescription, RobotHandles};
@@ -40,7 +40,8 @@ pub enum Command {
     },
     /// Turn or slide at a velocity (rad/s or m/s).
     Velocity(f64),
-    /// Apply an effort (N m or N), clamped to the effort limit.
+    /// Apply an effort (N m or N), clamped to the effort limit; the joint
+    /// speeds up to at most its velocity limit.
     Effort(f64),
     /// No actuation: the joint moves freely.
     Free,
@@ -67,6 +68,19 @@ pub struct Drive {
     reference: Option<(f64, f64)>,
 }
 
+impl Command {
+    /// Whether every number of the command is finite.
+    pub fn is_finite(&self) -> bool {
+        match *self {
+            Command::Position { position, velocity } => {
+                position.is_finite() && velocity.is_finite()
+            }
+            Command::Velocity(v) | Command::Effort(v) => v.is_finite(),
+            Command::Free => true,
+        }
+    }
+}
+
 impl Drive {
     fn axis(&self) -> JointAxis {
         if self.linear {
@@ -82,7 +96,16 @@ impl Drive {
 pub struct Actuators {
     /// One per actuated joint, in URDF joint order.
     pub drives: Vec<Drive>,
+    refused: usize,
 }
+
+/// Damping of the saturated servo that applies an effort command (N m s/rad
+/// or N s/m): it holds the effort exactly until the joint is within
+/// `effort / EFFORT_DAMPING` of its velocity limit.
+const EFFORT_DAMPING: f64 = 1e6;
+/// The speed an effort-driven joint without a velocity limit is pushed
+/// towards (rad/s or m/s): never reached in practice.
+const EFFORT_SPEED: f64 = 1e3;
 
 /// Position (rad or m) and velocity (rad/s or m/s) of a joint.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -121,7 +144,7 @@ impl Actuators {
                 reference: None,
             });
         }
-        Actuators { drives }
+        Actuators { drives, refused: 0 }
     }
 
     /// The index of the joint named `name`.
@@ -162,61 +185,78 @@ impl Actuators {
     }
 
     /// Hands every command to rapier's joint motors for the next step of
-    /// `dt` seconds; effort commands become forces on the joint's two links.
-    /// Call it after the granular forces are applied (which reset the links'
-    /// user forces) and before the step.
+    /// `dt` seconds (s). Everything goes through the motors, none through
+    /// user forces, so it composes with the granular forces in any order. A
+    /// command with a non-finite number is refused: the joint holds where it
+    /// is (and [`Actuators::refused`] counts it); `dt` must be positive.
     pub fn apply(&mut self, world: &mut PhysicsWorld, dt: f64) {
+        if !(dt.is_finite() && dt > 0.0) {
+            return;
+        }
         for i in 0..self.drives.len() {
             let state = self.state(world, i);
             let d = &mut self.drives[i];
-            let vmax = d.velocity_limit;
-            // The reference this step, rate limited.
-            let (position, velocity, gains) = match d.command {
-                Command::Position { position, velocity } => {
-                    let (last, _) = d.reference.unwrap_or((state.position, 0.0));
-                    let step = (position - last).clamp(-vmax * dt, vmax * dt);
-                    let velocity = velocity.clamp(-vmax, vmax);
-                    (last + step, velocity, d.gains)
-                }
-                Command::Velocity(v) => {
-                    let v = v.clamp(-vmax, vmax);
-                    let (last, _) = d.reference.unwrap_or((state.position, 0.0));
-                    (last + v * dt, v, d.gains)
-                }
-                Command::Effort(_) | Command::Free => {
-                    d.reference = None;
-                    (
-                        state.position,
-                        0.0,
-                        Gains {
-                            stiffness: 0.0,
-                            damping: 0.0,
-                        },
-                    )
-                }
-            };
-            if matches!(d.command, Command::Position { .. } | Command::Velocity(_)) {
-                d.reference = Some((position, velocity));
+            if !d.command.is_finite() {
+                self.refused += 1;
+                d.command = Command::Position {
+                    position: state.position,
+                    velocity: 0.0,
+                };
+                d.reference = None;
             }
-            let axis = d.axis();
-            let max_force = if d.effort_limit.is_finite() {
+            let vmax = d.velocity_limit;
+            let limit = if d.effort_limit.is_finite() {
                 d.effort_limit as f32
             } else {
                 f32::MAX
             };
-            let effort = match d.command {
-                Command::Effort(e) => e.clamp(-d.effort_limit, d.effort_limit),
-                _ => 0.0,
+            // (reference position, reference velocity, gains, force bound).
+            let (position, velocity, gains, max_force) = match d.command {
+                Command::Position { position, velocity } => {
+                    // The reference moves towards the target no faster than
+                    // the velocity limit. Its feed-forward velocity stays the
+                    // commanded one: a reference returning to a stalled joint
+                    // must not drag it along.
+                    let (last, _) = d.reference.unwrap_or((state.position, 0.0));
+                    let step = (position - last).clamp(-vmax * dt, vmax * dt);
+                    (last + step, velocity.clamp(-vmax, vmax), d.gains, limit)
+                }
+                Command::Velocity(v) => {
+                    let v = v.clamp(-vmax, vmax);
+                    let (last, _) = d.reference.unwrap_or((state.position, 0.0));
+                    (last + v * dt, v, d.gains, limit)
+                }
+                Command::Effort(e) => {
+                    // A saturated velocity servo: it pushes with exactly
+                    // |e| (within the effort limit) towards the velocity
+                    // limit, which it cannot exceed.
+                    let e = e.clamp(-d.effort_limit, d.effort_limit);
+                    let towards = if vmax.is_finite() { vmax } else { EFFORT_SPEED };
+                    let gains = Gains {
+                        stiffness: 0.0,
+                        damping: EFFORT_DAMPING,
+                    };
+                    (state.position, towards.copysign(e), gains, e.abs() as f32)
+                }
+                Command::Free => (state.position, 0.0, d.gains, 0.0),
             };
-            let linear = d.linear;
+            d.reference = match d.command {
+                Command::Position { .. } | Command::Velocity(_) => Some((position, velocity)),
+                _ => None,
+            };
+            // A servo without gains exerts nothing (rapier would lock it).
+            let max_force = if gains.stiffness == 0.0 && gains.damping == 0.0 {
+                0.0
+            } else {
+                max_force
+            };
+            let axis = d.axis();
             let Some((multibody, link_id)) = world.multibody_joints.get_mut(d.handle) else {
                 continue;
             };
             let Some(link) = multibody.link_mut(link_id) else {
                 continue;
             };
-            let child = link.rigid_body_handle();
-            let parent = link.parent_id();
             link.joint
                 .data
                 .set_motor_model(axis, MotorModel::ForceBased)
@@ -228,39 +268,20 @@ impl Actuators {
                     gains.damping as f32,
                 )
                 .set_motor_max_force(axis, max_force);
-            // The joint axis in the world: the child's joint frame x axis.
-            let frame = link.joint.data.local_frame2;
-            let parent_body = parent
-                .and_then(|p| multibody.link(p))
-                .map(|l| l.rigid_body_handle());
-            if effort != 0.0 {
-                let Some(body) = world.bodies.get(child) else {
-                    continue;
-                };
-                let axis_world = (body.position().rotation * frame.rotation) * Vector::X;
-                let anchor = body.position() * frame.translation;
-                let push = axis_world * effort as f32;
-                let apply = |world: &mut PhysicsWorld, handle, sign: f32| {
-                    if let Some(b) = world.bodies.get_mut(handle) {
-                        if linear {
-                            b.add_force_at_point(push * sign, anchor, true);
-                        } else {
-                            b.add_torque(push * sign, true);
-                        }
-                    }
-                };
-                apply(world, child, 1.0);
-                if let Some(p) = parent_body {
-                    apply(world, p, -1.0);
-                }
-            }
         }
     }
 
-    /// The effort each drive exerted over the last step (N m or N), as the
-    /// servo law at the end-of-step state (what rapier's implicit motor
-    /// solves for), clamped to the effort limit; effort commands as given.
-    pub fn efforts(&self, world: &PhysicsWorld) -> Vec<f64> {
+    /// Commands refused so far for a non-finite number.
+    pub fn refused(&self) -> usize {
+        self.refused
+    }
+
+    /// The effort each drive exerted over the last step (N m or N): an
+    /// estimate, the servo law at the end-of-step state, `stiffness
+    /// ((q_ref + v_ref dt) - q) + damping (v_ref - v)` (what rapier's
+    /// implicit motor solves for), clamped to the effort limit; effort
+    /// commands as given (within the limit); zero for free joints.
+    pub fn efforts(&self, world: &PhysicsWorld, dt: f64) -> Vec<f64> {
         (0..self.drives.len())
             .map(|i| {
                 let d = &self.drives[i];
@@ -269,7 +290,7 @@ impl Actuators {
                     (Command::Free, _) | (_, None) => 0.0,
                     (_, Some((position, velocity))) => {
                         let s = self.state(world, i);
-                        (d.gains.stiffness * (position - s.position)
+                        (d.gains.stiffness * (position + velocity * dt - s.position)
                             + d.gains.damping * (velocity - s.velocity))
                             .clamp(-d.effort_limit, d.effort_limit)
                     }

@@ -1,6 +1,8 @@
-//! The actuators enforce the URDF's limits: a joint asked to go far moves no
-//! faster than its `limit velocity`, and pushes no harder than its `limit
-//! effort` (the probe leg's slide: 0.5 m/s, 50 N).
+//! The actuators do what they are asked within the URDF's limits: a joint
+//! asked to go far moves no faster than its `limit velocity` and pushes no
+//! harder than its `limit effort` (the probe leg's slide: 0.5 m/s, 50 N); an
+//! effort command pushes with exactly that effort, a free joint exerts
+//! nothing, and a non-finite command never reaches rapier.
 use std::path::Path;
 
 use nalgebra::Isometry3;
@@ -104,7 +106,7 @@ fn the_effort_limit_bounds_a_push_into_the_sand() {
     let mut strongest: f64 = 0.0;
     for _ in 0..3000 {
         step(&mut l);
-        strongest = strongest.max(l.actuators.efforts(&l.world)[0].abs());
+        strongest = strongest.max(l.actuators.efforts(&l.world, 1e-3)[0].abs());
     }
     let pushed = l.sand.body_wrench(l.foot).unwrap().force.z;
     let weight = l.world.bodies[l.foot].mass() as f64 * 9.81;
@@ -114,4 +116,55 @@ fn the_effort_limit_bounds_a_push_into_the_sand() {
     // (f32 forces: 1e-4).
     assert!(((pushed - weight) / 50.0 - 1.0).abs() < 1e-4, "{pushed}");
     assert!(l.actuators.state(&l.world, 0).position > -0.2 + 1e-3);
+}
+
+#[test]
+fn an_effort_command_pushes_with_exactly_that_effort() {
+    let mut l = leg(0.05);
+    l.actuators.drives[0].command = Command::Effort(-20.0);
+    for _ in 0..3000 {
+        step(&mut l);
+    }
+    let pushed = l.sand.body_wrench(l.foot).unwrap().force.z;
+    let weight = l.world.bodies[l.foot].mass() as f64 * 9.81;
+    eprintln!("effort 20 N: the sand holds the foot with {pushed:.5} N");
+    // Stalled in the sand: it carries the 20 N and the foot's weight (f32: 1e-4).
+    assert!(((pushed - weight) / 20.0 - 1.0).abs() < 1e-4, "{pushed}");
+    assert_eq!(l.actuators.efforts(&l.world, 1e-3)[0], -20.0);
+}
+
+#[test]
+fn a_free_joint_lets_the_foot_fall_into_the_sand() {
+    // The foot 5 cm above the surface, its slide unactuated.
+    let mut l = leg(0.15);
+    l.actuators.drives[0].command = Command::Free;
+    for _ in 0..2000 {
+        step(&mut l);
+    }
+    let carried = l.sand.body_wrench(l.foot).unwrap().force.z;
+    let weight = l.world.bodies[l.foot].mass() as f64 * 9.81;
+    let z = l.world.bodies[l.foot].translation().z;
+    eprintln!("free: foot at {z:.5} m, carrying {carried:.6} N of its {weight:.6} N");
+    assert!(z < 0.0, "it fell into the sand");
+    // At rest it carries its own weight and nothing else (f32: 1e-5).
+    assert!(
+        (carried / weight - 1.0).abs() < 1e-5,
+        "{carried} vs {weight}"
+    );
+}
+
+#[test]
+fn a_non_finite_command_is_refused() {
+    let mut l = leg(0.3);
+    let before = l.actuators.state(&l.world, 0).position;
+    l.actuators.drives[0].command = Command::Position {
+        position: f64::NAN,
+        velocity: 0.0,
+    };
+    for _ in 0..100 {
+        step(&mut l);
+    }
+    assert_eq!(l.actuators.refused(), 1);
+    let after = l.actuators.state(&l.world, 0);
+    assert!(after.position.is_finite() && (after.position - before).abs() < 1e-4);
 }

@@ -118,10 +118,16 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             run_world(&scene, &world.display().to_string(), &out, json).map(|()| true)
         }
         None => {
-            // The built-in default world: the hexapod walking on sand. Its
-            // URDF and meshes are found from the source tree's worlds/ folder.
-            let path = Path::new(DEFAULT_WORLD_PATH);
-            let scene = scene::parse(DEFAULT_WORLD, path)?;
+            // The built-in default world: the hexapod walking on sand.
+            // Its robot is found from the source tree's worlds/ folder, or
+            // else from ./worlds (a binary run elsewhere says what it missed).
+            let built = Path::new(DEFAULT_WORLD_PATH);
+            let path = if built.exists() {
+                built.to_path_buf()
+            } else {
+                PathBuf::from("worlds/hexapod.toml")
+            };
+            let scene = scene::parse(DEFAULT_WORLD, &path)?;
             run_world(
                 &scene,
                 "built-in hexapod world (worlds/hexapod.toml)",

@@ -360,6 +360,23 @@ fn joint(d: &RobotDescription, name: &str, field: &str, fail: Fail) -> Result<St
     ))
 }
 
+/// As [`joint`], and the joint must slide (its stroke is a length).
+fn prismatic(
+    d: &RobotDescription,
+    name: &str,
+    field: &str,
+    fail: Fail,
+) -> Result<String, SceneError> {
+    let name = joint(d, name, field, fail)?;
+    match d.robot.joints.iter().find(|j| j.name == name) {
+        Some(j) if j.joint_type == JointType::Prismatic => Ok(name),
+        _ => Err(fail(
+            field.into(),
+            format!("{name:?} must be a prismatic joint: the burrowing stroke is a length"),
+        )),
+    }
+}
+
 fn joints(
     d: &RobotDescription,
     names: &[String],
@@ -503,7 +520,7 @@ fn controller(
             push,
         }) => (
             GaitSpec::Burrow {
-                ram: joint(d, ram.as_deref().unwrap_or("ram"), &f("ram"), fail)?,
+                ram: prismatic(d, ram.as_deref().unwrap_or("ram"), &f("ram"), fail)?,
                 stroke: number(fail, &f("stroke"), stroke.unwrap_or(0.05), 1e-6, 1e3)?,
                 period: period(p, 1.0)?,
                 push: fraction("push", push.unwrap_or(0.5), true)?,
@@ -639,16 +656,17 @@ pub struct RobotRun {
     pub name: String,
     /// Total mass, kg.
     pub mass: f64,
-    /// Root link's initial and final positions, m.
+    /// Position of the root link when the controller started, m.
     pub start_position: Vector3<f64>,
     /// Final position of the root link, m.
     pub final_position: Vector3<f64>,
-    /// Horizontal displacement of the root link, m.
+    /// Horizontal displacement of the root link since the controller
+    /// started, m.
     pub distance: f64,
     /// Distance over the time the controller ran (from its start), m/s.
     pub mean_speed: f64,
-    /// Mechanical work of the actuators, sum over joints of |effort x
-    /// velocity| dt, J.
+    /// Mechanical work of the actuators since the controller started, sum
+    /// over joints of |effort x velocity| dt, J.
     pub work: f64,
     /// Work per weight and distance, dimensionless (`None` if it did not move).
     pub cost_of_transport: Option<f64>,
@@ -708,6 +726,8 @@ pub(crate) struct LiveRobot {
     surface: f64,
     /// Magnitude of gravity, m/s^2.
     g: f64,
+    /// Whether the controller has started (distance and work count from then).
+    started: bool,
 }
 
 /// Depth below `surface` of the lowest of `points` (link frame) at `pose`, m.
@@ -831,12 +851,14 @@ impl LiveRobot {
         };
         let mut controller = Controller::new(gait, &actuators, world);
         controller.start = robot.start;
-        let root = handles
+        // The root link: the one that is no joint's child.
+        let urdf = &robot.description.robot;
+        let root = urdf
             .links
             .iter()
-            .flatten()
-            .next()
-            .copied()
+            .position(|l| !urdf.joints.iter().any(|j| j.child.link == l.name))
+            .and_then(|i| handles.links[i])
+            .or_else(|| handles.links.iter().flatten().next().copied())
             .ok_or_else(|| fail("urdf", "the robot has no links".into()))?;
         let mut feet = Vec::new();
         for (foot, h) in robot.description.feet.iter().zip(&handles.feet) {
@@ -860,6 +882,7 @@ impl LiveRobot {
             feet,
             surface: scene.medium.surface(),
             g: scene.simulation.gravity.norm(),
+            started: false,
             run: RobotRun {
                 name: robot.name.clone(),
                 mass: robot.mass,
@@ -893,8 +916,16 @@ impl LiveRobot {
         keep: bool,
     ) -> Result<(), String> {
         let surface = self.surface;
-        if t > 0.0 {
-            let efforts = self.actuators.efforts(world);
+        let base = world.bodies[self.root].translation();
+        let base = Vector3::new(base.x as f64, base.y as f64, base.z as f64);
+        // Distance and work count from when the controller starts (the
+        // settling before it is not travel).
+        if !self.started && t >= self.run.start - 1e-12 {
+            self.started = true;
+            self.run.start_position = base;
+            self.run.work = 0.0;
+        } else if t > 0.0 && self.started {
+            let efforts = self.actuators.efforts(world, dt);
             let power: f64 = efforts
                 .iter()
                 .enumerate()
@@ -902,8 +933,6 @@ impl LiveRobot {
                 .sum();
             self.run.work += power * dt;
         }
-        let base = world.bodies[self.root].translation();
-        let base = Vector3::new(base.x as f64, base.y as f64, base.z as f64);
         if !base.iter().all(|x| x.is_finite()) {
             return Err(format!(
                 "robot {:?} reached a non-finite state at t = {t} s",
