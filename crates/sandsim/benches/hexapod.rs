@@ -1,8 +1,8 @@
 //! The hexapod of worlds/hexapod.toml (six C-legs of 2004 facets each) walking
 //! on sand at dt = 1 ms: steps per second and real-time factor on one core,
-//! against the same robot turning its legs in the air (its root fixed 1 m up:
-//! rapier and the controller alone, the plugin culling every leg), measured
-//! in the same run.
+//! against the same robot floating in the air with its legs turning (5 m up,
+//! gravity 1e-3 m/s^2: the same free 12-degree-of-freedom multibody and
+//! controller, every leg culled by the plugin), measured in the same run.
 //!
 //! `cargo bench -p sandsim --bench hexapod`
 //!
@@ -23,10 +23,8 @@ fn world(in_air: bool, seconds: f64) -> scene::Scene {
     text = text.replace("duration = 5.0 ", &format!("duration = {seconds} "));
     text = text.replace("start = 0.5 ", "start = 0.0 ");
     if in_air {
-        text = text.replace(
-            "position = [0.0, 0.0, 0.16]",
-            "fixed = true\nposition = [0.0, 0.0, 1.0]",
-        );
+        text = text.replace("position = [0.0, 0.0, 0.16]", "position = [0.0, 0.0, 5.0]");
+        text = text.replace("gravity = [0.0, 0.0, -9.81]", "gravity = [0.0, 0.0, -0.001]");
     }
     scene::parse(&text, &path).unwrap()
 }
@@ -80,7 +78,7 @@ fn main() {
         sw * dt
     );
     println!(
-        "  legs turning in the air (rapier + controller): {sa:.0} steps/s, {:.1}x real time",
+        "  floating in the air, legs turning (rapier + controller): {sa:.0} steps/s, {:.1}x real time",
         sa * dt
     );
     println!(
