@@ -24,7 +24,10 @@ fn world(in_air: bool, seconds: f64) -> scene::Scene {
     text = text.replace("start = 0.5 ", "start = 0.0 ");
     if in_air {
         text = text.replace("position = [0.0, 0.0, 0.16]", "position = [0.0, 0.0, 5.0]");
-        text = text.replace("gravity = [0.0, 0.0, -9.81]", "gravity = [0.0, 0.0, -0.001]");
+        text = text.replace(
+            "gravity = [0.0, 0.0, -9.81]",
+            "gravity = [0.0, 0.0, -0.001]",
+        );
     }
     scene::parse(&text, &path).unwrap()
 }

@@ -1,0 +1,18 @@
+//! # sandsim-ros2
+//!
+//! The ROS 2 side of sandsim. This first part holds the messages the bridge
+//! publishes and reads (DESIGN.md §4): `/clock` as [`msg::Clock`], each
+//! foot's granular wrench as [`msg::WrenchStamped`], the joints as
+//! [`msg::JointState`] and the link poses as [`msg::TFMessage`], each a
+//! struct that mirrors its ROS 2 definition field for field, so that serde
+//! encodes it in the CDR layout a ROS 2 node reads off DDS.
+//!
+//! ```
+//! use sandsim_ros2::msg::{Clock, RosMessage, Time, WrenchStamped};
+//! assert_eq!(WrenchStamped::dds_type_name(), "geometry_msgs::msg::dds_::WrenchStamped_");
+//! let now = Clock { clock: Time::from_seconds(2.5).unwrap() };
+//! assert_eq!(now.clock.seconds(), 2.5);
+//! ```
+#![warn(missing_docs)]
+
+pub mod msg;
