@@ -15,4 +15,5 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod bridge;
 pub mod msg;
