@@ -27,7 +27,7 @@ pub const WORLD_FRAME: &str = "world";
 /// What can go wrong when the bridge starts or publishes.
 #[derive(Debug, thiserror::Error)]
 pub enum BridgeError {
-    /// A namespace, link or joint that makes no valid ROS 2 name.
+    /// A namespace or link that makes no valid ROS 2 name.
     #[error("{what} {name:?} is not a valid ROS 2 name: {message}")]
     Name {
         /// What the name is of: `namespace`, `link`.
@@ -53,10 +53,19 @@ pub enum BridgeError {
 /// How the bridge is set up.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BridgeConfig {
-    /// ROS 2 namespace of the robot's topics, e.g. `/hexapod` (`/` for none).
-    pub namespace: String,
     /// DDS domain id (ROS_DOMAIN_ID), 0 to 232.
     pub domain_id: u16,
+    /// The robots, each with its topics' namespace.
+    pub robots: Vec<RobotConfig>,
+}
+
+/// One robot's topics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobotConfig {
+    /// ROS 2 namespace of the robot's topics, e.g. `/hexapod`.
+    pub namespace: String,
+    /// Its foot links, one wrench topic each.
+    pub feet: Vec<String>,
 }
 
 /// One robot's topics.
@@ -71,7 +80,7 @@ pub struct Bridge {
     node: Node,
     clock: Publisher<Clock>,
     tf: Publisher<TFMessage>,
-    robot: RobotTopics,
+    robots: Vec<RobotTopics>,
     // Kept alive with the node.
     _context: Context,
 }
@@ -104,21 +113,12 @@ fn topic_name(namespace: &str, path: &[&str]) -> Result<Name, BridgeError> {
 }
 
 impl Bridge {
-    /// Starts a node `sandsim` in `config`'s domain and namespace with one
-    /// wrench topic per foot link in `feet`.
-    pub fn new(config: &BridgeConfig, feet: &[String]) -> Result<Bridge, BridgeError> {
-        let namespace = if config.namespace.starts_with('/') {
-            config.namespace.clone()
-        } else {
-            format!("/{}", config.namespace)
-        };
-        let node_name = NodeName::new(&namespace, "sandsim").map_err(|e| BridgeError::Name {
-            what: "namespace",
-            name: config.namespace.clone(),
-            message: format!("{e:?}"),
-        })?;
+    /// Starts a node `sandsim` in `config`'s domain with the topics of every
+    /// robot of `config`.
+    pub fn new(config: &BridgeConfig) -> Result<Bridge, BridgeError> {
         let context = Context::with_options(ContextOptions::new().domain_id(config.domain_id))
             .map_err(dds)?;
+        let node_name = NodeName::new("/", "sandsim").map_err(dds)?;
         let mut node = context
             .new_node(node_name, NodeOptions::new().enable_rosout(false))
             .map_err(dds)?;
@@ -135,38 +135,51 @@ impl Bridge {
         let clock = node.create_publisher(&clock_topic, None).map_err(dds)?;
         let tf_topic = topic::<TFMessage>(&mut node, topic_name("/", &["tf"])?, &qos)?;
         let tf = node.create_publisher(&tf_topic, None).map_err(dds)?;
-        let mut wrenches = Vec::new();
-        for link in feet {
-            let name = topic_name(&namespace, &[link, "granular_wrench"]).map_err(|_| {
-                BridgeError::Name {
-                    what: "link",
-                    name: link.clone(),
-                    message: "links name topics: letters, digits and underscores".into(),
-                }
-            })?;
-            let t = topic::<WrenchStamped>(&mut node, name, &qos)?;
-            wrenches.push((link.clone(), node.create_publisher(&t, None).map_err(dds)?));
+        let mut robots = Vec::new();
+        for robot in &config.robots {
+            let namespace = if robot.namespace.starts_with('/') {
+                robot.namespace.clone()
+            } else {
+                format!("/{}", robot.namespace)
+            };
+            let checked = |path: &[&str]| {
+                topic_name(&namespace, path).map_err(|e| BridgeError::Name {
+                    what: "namespace",
+                    name: robot.namespace.clone(),
+                    message: e.to_string(),
+                })
+            };
+            let mut wrenches = Vec::new();
+            for link in &robot.feet {
+                let name = topic_name(&namespace, &[link, "granular_wrench"]).map_err(|_| {
+                    BridgeError::Name {
+                        what: "link",
+                        name: link.clone(),
+                        message: "link names become topic names: letters, digits and underscores"
+                            .into(),
+                    }
+                })?;
+                let t = topic::<WrenchStamped>(&mut node, name, &qos)?;
+                wrenches.push((link.clone(), node.create_publisher(&t, None).map_err(dds)?));
+            }
+            let joints_topic = topic::<JointState>(&mut node, checked(&["joint_states"])?, &qos)?;
+            let joint_states = node.create_publisher(&joints_topic, None).map_err(dds)?;
+            let commands_topic =
+                topic::<JointState>(&mut node, checked(&["joint_commands"])?, &qos)?;
+            let commands = node
+                .create_subscription(&commands_topic, None)
+                .map_err(dds)?;
+            robots.push(RobotTopics {
+                wrenches,
+                joint_states,
+                commands,
+            });
         }
-        let joints_topic =
-            topic::<JointState>(&mut node, topic_name(&namespace, &["joint_states"])?, &qos)?;
-        let joint_states = node.create_publisher(&joints_topic, None).map_err(dds)?;
-        let commands_topic = topic::<JointState>(
-            &mut node,
-            topic_name(&namespace, &["joint_commands"])?,
-            &qos,
-        )?;
-        let commands = node
-            .create_subscription(&commands_topic, None)
-            .map_err(dds)?;
         Ok(Bridge {
             node,
             clock,
             tf,
-            robot: RobotTopics {
-                wrenches,
-                joint_states,
-                commands,
-            },
+            robots,
             _context: context,
         })
     }
@@ -181,10 +194,17 @@ impl Bridge {
             })
     }
 
-    /// Publishes each foot's wrench, in the order of the `feet` given to
-    /// [`Bridge::new`].
-    pub fn publish_wrenches(&self, wrenches: &[WrenchStamped]) -> Result<(), BridgeError> {
-        for ((link, publisher), w) in self.robot.wrenches.iter().zip(wrenches) {
+    /// Publishes each foot's wrench of robot `robot`, in the order of its
+    /// `feet` in the [`BridgeConfig`].
+    pub fn publish_wrenches(
+        &self,
+        robot: usize,
+        wrenches: &[WrenchStamped],
+    ) -> Result<(), BridgeError> {
+        let Some(r) = self.robots.get(robot) else {
+            return Ok(());
+        };
+        for ((link, publisher), w) in r.wrenches.iter().zip(wrenches) {
             publisher
                 .publish(w.clone())
                 .map_err(|e| BridgeError::Publish {
@@ -195,10 +215,12 @@ impl Bridge {
         Ok(())
     }
 
-    /// Publishes the joint states.
-    pub fn publish_joint_states(&self, state: JointState) -> Result<(), BridgeError> {
-        self.robot
-            .joint_states
+    /// Publishes the joint states of robot `robot`.
+    pub fn publish_joint_states(&self, robot: usize, state: JointState) -> Result<(), BridgeError> {
+        let Some(r) = self.robots.get(robot) else {
+            return Ok(());
+        };
+        r.joint_states
             .publish(state)
             .map_err(|e| BridgeError::Publish {
                 topic: "joint_states".into(),
@@ -214,11 +236,14 @@ impl Bridge {
         })
     }
 
-    /// The joint commands received since the last call, oldest first.
-    pub fn take_commands(&self) -> Vec<JointState> {
+    /// The joint commands robot `robot` received since the last call,
+    /// oldest first.
+    pub fn take_commands(&self, robot: usize) -> Vec<JointState> {
         let mut out = Vec::new();
-        while let Ok(Some((message, _))) = self.robot.commands.take() {
-            out.push(message);
+        if let Some(r) = self.robots.get(robot) {
+            while let Ok(Some((message, _))) = r.commands.take() {
+                out.push(message);
+            }
         }
         out
     }

@@ -17,3 +17,4 @@
 
 pub mod bridge;
 pub mod msg;
+pub mod netns;

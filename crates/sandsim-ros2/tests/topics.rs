@@ -3,15 +3,13 @@
 //! published values, and the bridge receives the joint commands it sends.
 //! (The node here is ros2-client too; interoperability with an independent
 //! DDS is tested against Cyclone DDS.) Runs in its own network namespace.
-mod netns;
-
 use std::time::{Duration, Instant};
 
 use ros2_client::qos::{Durability, History, WhenFull};
 use ros2_client::{
     Context, ContextOptions, MessageTypeName, Name, NodeName, NodeOptions, QosProfile,
 };
-use sandsim_ros2::bridge::{Bridge, BridgeConfig};
+use sandsim_ros2::bridge::{Bridge, BridgeConfig, RobotConfig};
 use sandsim_ros2::msg::*;
 
 fn qos() -> QosProfile {
@@ -23,14 +21,17 @@ fn qos() -> QosProfile {
 
 #[test]
 fn a_node_in_the_domain_hears_the_bridge_and_is_heard() {
-    if !netns::inside("a_node_in_the_domain_hears_the_bridge_and_is_heard") {
+    if !sandsim_ros2::netns::inside("a_node_in_the_domain_hears_the_bridge_and_is_heard") {
         return;
     }
     let config = BridgeConfig {
-        namespace: "/probe".into(),
         domain_id: 7,
+        robots: vec![RobotConfig {
+            namespace: "/probe".into(),
+            feet: vec!["foot".into()],
+        }],
     };
-    let bridge = Bridge::new(&config, &["foot".to_string()]).unwrap();
+    let bridge = Bridge::new(&config).unwrap();
     assert_eq!(bridge.domain_id(), 7);
 
     let context = Context::with_options(ContextOptions::new().domain_id(7)).unwrap();
@@ -112,9 +113,9 @@ fn a_node_in_the_domain_hears_the_bridge_and_is_heard() {
     {
         bridge.publish_clock(stamp).unwrap();
         bridge
-            .publish_wrenches(std::slice::from_ref(&sent_wrench))
+            .publish_wrenches(0, std::slice::from_ref(&sent_wrench))
             .unwrap();
-        bridge.publish_joint_states(sent_joints.clone()).unwrap();
+        bridge.publish_joint_states(0, sent_joints.clone()).unwrap();
         commands.publish(command.clone()).unwrap();
         std::thread::sleep(Duration::from_millis(50));
         if let Ok(Some((m, _))) = clock.take() {
@@ -126,7 +127,7 @@ fn a_node_in_the_domain_hears_the_bridge_and_is_heard() {
         if let Ok(Some((m, _))) = joints.take() {
             got_joints = Some(m);
         }
-        if let Some(m) = bridge.take_commands().into_iter().next() {
+        if let Some(m) = bridge.take_commands(0).into_iter().next() {
             got_command = Some(m);
         }
     }

@@ -33,6 +33,10 @@ enum Command {
         /// Print the JSON summary instead of the text one.
         #[arg(long)]
         json: bool,
+        /// Start the ROS 2 bridge (the world's [ros2] table, or its defaults:
+        /// domain 0, 100 Hz, paced at real time).
+        #[arg(long)]
+        ros2: bool,
     },
     /// The granular wrench on every body of a world at its initial state (no stepping).
     Force {
@@ -112,8 +116,22 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             )?;
             Ok(report.passed)
         }
-        Some(Command::Run { world, out, json }) => {
-            let scene = scene::load(&world)?;
+        Some(Command::Run {
+            world,
+            out,
+            json,
+            ros2,
+        }) => {
+            let mut scene = scene::load(&world)?;
+            if ros2 && scene.ros2.is_none() {
+                if scene.robots.is_empty() {
+                    return Err(Failure::Input(format!(
+                        "{}: --ros2: the bridge publishes robots' feet and joints: this world has no [[robots]]",
+                        world.display()
+                    )));
+                }
+                scene.ros2 = Some(scene::Ros2::default());
+            }
             let out = out.unwrap_or_else(|| default_out(&world));
             run_world(&scene, &world.display().to_string(), &out, json).map(|()| true)
         }

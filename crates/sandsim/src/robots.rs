@@ -23,9 +23,9 @@ use std::path::{Path, PathBuf};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
 use sandsim_law::FacetMesh;
-use sandsim_rapier::adapter::isometry_from_rapier;
+use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
 use sandsim_rapier::GranularForces;
-use sandsim_urdf::actuators::{Actuators, Gains};
+use sandsim_urdf::actuators::{Actuators, Command, Gains};
 use sandsim_urdf::controllers::{Controller, Gait};
 use sandsim_urdf::urdf_rs::JointType;
 use sandsim_urdf::{describe, RobotDescription, UrdfError};
@@ -717,6 +717,12 @@ struct LiveFoot {
 
 /// A robot being simulated.
 pub(crate) struct LiveRobot {
+    /// Every link's name and body (for /tf).
+    links: Vec<(String, RigidBodyHandle)>,
+    /// Commands that came over ROS 2, by drive: they override the controller.
+    external: std::collections::BTreeMap<usize, Command>,
+    /// Joint names already warned about (unknown, or a non-finite target).
+    warned: std::collections::BTreeSet<String>,
     actuators: Actuators,
     controller: Controller,
     root: RigidBodyHandle,
@@ -875,7 +881,18 @@ impl LiveRobot {
             });
         }
         let start_position = robot.world_from_root.translation.vector;
+        let links = robot
+            .description
+            .robot
+            .links
+            .iter()
+            .zip(&handles.links)
+            .filter_map(|(l, h)| h.map(|h| (l.name.clone(), h)))
+            .collect();
         Ok(LiveRobot {
+            links,
+            external: Default::default(),
+            warned: Default::default(),
             actuators,
             controller,
             root,
@@ -903,7 +920,135 @@ impl LiveRobot {
     /// granular forces are applied, before rapier's step).
     pub(crate) fn command(&mut self, t: f64, world: &mut PhysicsWorld, dt: f64) {
         self.controller.update(t, &mut self.actuators, world);
+        for (&i, &c) in &self.external {
+            self.actuators.drives[i].command = c;
+        }
         self.actuators.apply(world, dt);
+    }
+
+    /// Joint commands received over ROS 2 (sensor_msgs/JointState: joints by
+    /// name; the position target if given, else the velocity, else the
+    /// effort). A commanded joint leaves the built-in controller for good.
+    /// Unknown joints and non-finite targets are ignored, each warned once
+    /// on stderr.
+    pub(crate) fn ros_commands(&mut self, messages: Vec<sandsim_ros2::msg::JointState>) {
+        for m in messages {
+            for (k, name) in m.name.iter().enumerate() {
+                let Some(i) = self.actuators.index(name) else {
+                    if self.warned.insert(name.clone()) {
+                        eprintln!(
+                            "sandsim: ros2: robot {:?} has no actuated joint {name:?}: its commands are ignored",
+                            self.run.name
+                        );
+                    }
+                    continue;
+                };
+                let command = match (m.position.get(k), m.velocity.get(k), m.effort.get(k)) {
+                    (Some(&p), v, _) => Command::Position {
+                        position: p,
+                        velocity: v.copied().unwrap_or(0.0),
+                    },
+                    (None, Some(&v), _) => Command::Velocity(v),
+                    (None, None, Some(&e)) => Command::Effort(e),
+                    (None, None, None) => continue,
+                };
+                if !command.is_finite() {
+                    if self.warned.insert(format!("{name} non-finite")) {
+                        eprintln!(
+                            "sandsim: ros2: robot {:?}, joint {name:?}: non-finite target refused",
+                            self.run.name
+                        );
+                    }
+                    continue;
+                }
+                self.external.insert(i, command);
+            }
+        }
+    }
+
+    /// Its foot links, in order.
+    pub(crate) fn foot_links(&self) -> Vec<String> {
+        self.feet.iter().map(|f| f.run.link.clone()).collect()
+    }
+
+    /// Each foot's granular wrench of the last step, world frame, torque about
+    /// the link origin.
+    pub(crate) fn foot_wrenches(
+        &self,
+        world: &PhysicsWorld,
+        sand: &GranularForces,
+        stamp: sandsim_ros2::msg::Time,
+    ) -> Vec<sandsim_ros2::msg::WrenchStamped> {
+        self.feet
+            .iter()
+            .map(|f| {
+                let origin = Point3::from(vector_from_rapier(world.bodies[f.body].translation()));
+                let w = sand
+                    .body_wrench(f.body)
+                    .map(|w| sandsim_law::Wrench {
+                        force: w.force,
+                        torque: w.torque_about(&origin),
+                        point: origin,
+                    })
+                    .unwrap_or_else(|| sandsim_law::Wrench::zero(origin));
+                sandsim_ros2::msg::WrenchStamped::from_wrench(
+                    stamp,
+                    sandsim_ros2::bridge::WORLD_FRAME,
+                    &w,
+                )
+            })
+            .collect()
+    }
+
+    /// The actuated joints now (rad or m, rad/s or m/s, N m or N).
+    pub(crate) fn joint_state(
+        &self,
+        world: &PhysicsWorld,
+        stamp: sandsim_ros2::msg::Time,
+        dt: f64,
+    ) -> sandsim_ros2::msg::JointState {
+        let states: Vec<_> = (0..self.actuators.drives.len())
+            .map(|i| self.actuators.state(world, i))
+            .collect();
+        sandsim_ros2::msg::JointState {
+            header: sandsim_ros2::msg::Header {
+                stamp,
+                frame_id: String::new(),
+            },
+            name: self
+                .actuators
+                .drives
+                .iter()
+                .map(|d| d.name.clone())
+                .collect(),
+            position: states.iter().map(|s| s.position).collect(),
+            velocity: states.iter().map(|s| s.velocity).collect(),
+            effort: self.actuators.efforts(world, dt),
+        }
+    }
+
+    /// Every link's pose in the world frame.
+    pub(crate) fn transforms(
+        &self,
+        world: &PhysicsWorld,
+        stamp: sandsim_ros2::msg::Time,
+    ) -> Vec<sandsim_ros2::msg::TransformStamped> {
+        self.links
+            .iter()
+            .map(|(name, body)| sandsim_ros2::msg::TransformStamped {
+                header: sandsim_ros2::msg::Header {
+                    stamp,
+                    frame_id: sandsim_ros2::bridge::WORLD_FRAME.into(),
+                },
+                child_frame_id: name.clone(),
+                transform: (&isometry_from_rapier(world.bodies[*body].position())).into(),
+            })
+            .collect()
+    }
+
+    /// The robot's name.
+    pub(crate) fn name(&self) -> &str {
+        &self.run.name
     }
 
     /// Records the step that ended at `t`; keeps a sample if `keep`.

@@ -216,6 +216,11 @@ pub fn simulate_with(
             .unwrap_or_default(),
         progress,
     );
+    // The ROS 2 bridge, only where the world asks for it.
+    let bridge = match &scene.ros2 {
+        Some(r) => Some(Ros2Link::start(scene, r, &robots, dt)?),
+        None => None,
+    };
     let started = Instant::now();
     for (l, body) in live.iter_mut().zip(&scene.bodies) {
         let mut s = sample(&world, l, &sand, surface, 0.0);
@@ -241,6 +246,9 @@ pub fn simulate_with(
             world.gravity,
         );
         let started_at = (step - 1) as f64 * dt;
+        if let Some(b) = &bridge {
+            b.take_commands(&mut robots);
+        }
         for r in &mut robots {
             r.command(started_at, &mut world, dt);
         }
@@ -281,6 +289,10 @@ pub fn simulate_with(
                 return Err(runtime(scene, e));
             }
         }
+        if let Some(b) = &bridge {
+            b.after_step(step, time, &robots, &world, &sand, started)
+                .map_err(|e| runtime(scene, e))?;
+        }
         bar.update(step, steps, time);
     }
     bar.finish();
@@ -305,6 +317,88 @@ pub fn simulate_with(
         robots: robots.into_iter().map(|r| r.finish(duration)).collect(),
         wall_time,
     })
+}
+
+/// The bridge of a run: which steps publish and how the run is paced.
+struct Ros2Link {
+    bridge: sandsim_ros2::bridge::Bridge,
+    /// Publish after every this many steps.
+    every: usize,
+    real_time_factor: Option<f64>,
+    dt: f64,
+}
+
+impl Ros2Link {
+    fn start(
+        scene: &Scene,
+        r: &crate::scene::Ros2,
+        robots: &[LiveRobot],
+        dt: f64,
+    ) -> Result<Ros2Link, Failure> {
+        let config = sandsim_ros2::bridge::BridgeConfig {
+            domain_id: r.domain_id,
+            robots: robots
+                .iter()
+                .map(|robot| sandsim_ros2::bridge::RobotConfig {
+                    namespace: format!("/{}", robot.name()),
+                    feet: robot.foot_links(),
+                })
+                .collect(),
+        };
+        let bridge = sandsim_ros2::bridge::Bridge::new(&config)
+            .map_err(|e| Failure::Input(format!("{}: ros2: {e}", scene.file.display())))?;
+        Ok(Ros2Link {
+            bridge,
+            every: ((1.0 / (r.publish_rate * dt)).round() as usize).max(1),
+            real_time_factor: r.real_time_factor,
+            dt,
+        })
+    }
+
+    fn take_commands(&self, robots: &mut [LiveRobot]) {
+        for (i, r) in robots.iter_mut().enumerate() {
+            r.ros_commands(self.bridge.take_commands(i));
+        }
+    }
+
+    /// Publishes after every `every` steps, then waits until the wall clock
+    /// catches up with the paced simulation time.
+    fn after_step(
+        &self,
+        step: usize,
+        time: f64,
+        robots: &[LiveRobot],
+        world: &PhysicsWorld,
+        sand: &GranularForces,
+        started: Instant,
+    ) -> Result<(), String> {
+        if step % self.every != 0 {
+            return Ok(());
+        }
+        let stamp = sandsim_ros2::msg::Time::from_seconds(time)
+            .ok_or_else(|| format!("ros2: time {time} s has no ROS 2 stamp"))?;
+        let fail = |e: sandsim_ros2::bridge::BridgeError| format!("ros2: {e}");
+        self.bridge.publish_clock(stamp).map_err(fail)?;
+        let mut tf = sandsim_ros2::msg::TFMessage::default();
+        for (i, r) in robots.iter().enumerate() {
+            self.bridge
+                .publish_wrenches(i, &r.foot_wrenches(world, sand, stamp))
+                .map_err(fail)?;
+            self.bridge
+                .publish_joint_states(i, r.joint_state(world, stamp, self.dt))
+                .map_err(fail)?;
+            tf.transforms.extend(r.transforms(world, stamp));
+        }
+        self.bridge.publish_tf(tf).map_err(fail)?;
+        if let Some(f) = self.real_time_factor {
+            let due = Duration::from_secs_f64(time / f);
+            let elapsed = started.elapsed();
+            if due > elapsed {
+                std::thread::sleep(due - elapsed);
+            }
+        }
+        Ok(())
+    }
 }
 
 fn runtime(scene: &Scene, message: String) -> Failure {

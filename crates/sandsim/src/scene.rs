@@ -53,7 +53,16 @@ struct RawScene {
     bodies: Vec<RawBody>,
     #[serde(default)]
     robots: Vec<crate::robots::RawRobot>,
-    ros2: Option<toml::Value>,
+    ros2: Option<RawRos2>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRos2 {
+    domain_id: Option<i64>,
+    publish_rate: Option<f64>,
+    real_time_factor: Option<f64>,
+    mode: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -255,6 +264,72 @@ pub struct Scene {
     pub bodies: Vec<Body>,
     /// The robots.
     pub robots: Vec<crate::robots::Robot>,
+    /// The ROS 2 bridge, if the world (or `sandsim run --ros2`) asks for it.
+    pub ros2: Option<Ros2>,
+}
+
+/// The `[ros2]` table: how the bridge runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ros2 {
+    /// DDS domain id (ROS_DOMAIN_ID), 0 to 232.
+    pub domain_id: u16,
+    /// Messages per second on every topic, Hz (at most one per step).
+    pub publish_rate: f64,
+    /// Free run paced at this multiple of real time; `None`: as fast as possible.
+    pub real_time_factor: Option<f64>,
+}
+
+impl Default for Ros2 {
+    fn default() -> Self {
+        Ros2 {
+            domain_id: 0,
+            publish_rate: 100.0,
+            real_time_factor: Some(1.0),
+        }
+    }
+}
+
+fn ros2(raw: RawRos2, fail: Fail) -> Result<Ros2, SceneError> {
+    let d = Ros2::default();
+    let domain_id = match raw.domain_id {
+        None => d.domain_id,
+        Some(id) if (0..=232).contains(&id) => id as u16,
+        Some(id) => {
+            return Err(fail(
+                "ros2.domain_id".into(),
+                format!("must be a DDS domain id from 0 to 232, got {id}"),
+            ))
+        }
+    };
+    let publish_rate = match raw.publish_rate {
+        None => d.publish_rate,
+        Some(r) => positive(fail, "ros2.publish_rate", r)?,
+    };
+    let real_time_factor = match raw.real_time_factor {
+        None => d.real_time_factor,
+        Some(f) if f == 0.0 => None,
+        Some(f) => Some(positive(fail, "ros2.real_time_factor", f)?),
+    };
+    match raw.mode.as_deref() {
+        None | Some("free_run") => {}
+        Some("lockstep") => {
+            return Err(fail(
+                "ros2.mode".into(),
+                "lockstep is not implemented yet: use \"free_run\"".into(),
+            ))
+        }
+        Some(other) => {
+            return Err(fail(
+                "ros2.mode".into(),
+                format!("unknown mode {other:?}, expected \"free_run\" or \"lockstep\""),
+            ))
+        }
+    }
+    Ok(Ros2 {
+        domain_id,
+        publish_rate,
+        real_time_factor,
+    })
 }
 
 /// Smallest and largest time step of a scene, s (rapier steps in f32: below
@@ -314,12 +389,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         let field = if field == "." { String::new() } else { field };
         fail(field, located(text, &e.into_inner()))
     })?;
-    if raw.ros2.is_some() {
-        return Err(fail(
-            "ros2".into(),
-            "the ROS 2 bridge is not part of this version of sandsim".into(),
-        ));
-    }
+    let ros2 = raw.ros2.map(|r| ros2(r, &fail)).transpose()?;
     let simulation = simulation(raw.simulation, &fail)?;
     let (medium, floor) = medium(raw.medium, simulation.gravity.norm(), &fail)?;
     let dir = path.parent().unwrap_or_else(|| Path::new(""));
@@ -336,6 +406,13 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         bodies.push(body);
     }
     let robots = crate::robots::parse(raw.robots, dir, &fail)?;
+    if ros2.is_some() && robots.is_empty() {
+        return Err(fail(
+            "ros2".into(),
+            "the ROS 2 bridge publishes robots' feet and joints: this world has no [[robots]]"
+                .into(),
+        ));
+    }
     Ok(Scene {
         file: path.to_path_buf(),
         simulation,
@@ -343,6 +420,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         floor,
         bodies,
         robots,
+        ros2,
     })
 }
 

@@ -671,3 +671,34 @@ fn robot_resolution_pattern_matches_no_link() {
         "{line}"
     );
 }
+
+#[test]
+fn ros2_domain_id_out_of_range() {
+    rejects(
+        "ros2_domain_id",
+        &format!("{}\n[ros2]\ndomain_id = 300\n", robot("")),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "ros2.domain_id",
+    );
+}
+
+#[test]
+fn ros2_unknown_mode() {
+    rejects(
+        "ros2_mode",
+        &format!("{}\n[ros2]\nmode = \"sometimes\"\n", robot("")),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "ros2.mode",
+    );
+}
+
+#[test]
+fn ros2_without_a_robot() {
+    let line = rejects(
+        "ros2_without_robot",
+        &format!("{SPHERE}\n[ros2]\n"),
+        &[],
+        "ros2",
+    );
+    assert!(line.contains("no [[robots]]"), "{line}");
+}

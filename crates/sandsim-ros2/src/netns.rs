@@ -1,15 +1,27 @@
-//! Network safety for every test that opens DDS sockets: the test re-runs
-//! itself inside its own network namespace (`unshare -n`, loopback up with
-//! multicast routed to it, DESIGN.md §4), so no DDS traffic ever reaches the
-//! machine's real interfaces. Outside the namespace the test body never runs.
-#![allow(dead_code)]
+//! Network safety for every test that opens DDS sockets (DESIGN.md §4): the
+//! test re-runs itself inside its own network namespace (`unshare -n`,
+//! loopback up with multicast routed to it), so no DDS traffic ever reaches
+//! the machine's real interfaces. Outside the namespace the test body never
+//! runs. Needs root (or user namespaces), util-linux's `unshare` and
+//! iproute2's `ip`.
+//!
+//! ```no_run
+//! #[test]
+//! fn talks_dds() {
+//!     if !sandsim_ros2::netns::inside("talks_dds") {
+//!         return; // it ran, and passed, in its own namespace
+//!     }
+//!     // ... open DDS participants here ...
+//! }
+//! ```
 
 use std::process::Command;
 
 const INSIDE: &str = "SANDSIM_TEST_NETNS";
 
 /// True inside the namespace (run the body); outside, runs test `name` of
-/// this test binary in a fresh namespace, asserts it passed, and returns false.
+/// the calling test binary in a fresh namespace, panics unless it passed, and
+/// returns false.
 pub fn inside(name: &str) -> bool {
     if std::env::var_os(INSIDE).is_some() {
         return true;

@@ -1,0 +1,146 @@
+//! Interoperability with an independent DDS: a ROS 2 peer on Eclipse Cyclone
+//! DDS (its Python binding, tests/ros2/cyclone_peer.py) receives `/clock`,
+//! the burrower's foot wrench and joint states from `sandsim run --ros2` with
+//! the values the run reports, and its joint command moves the ram (closed
+//! loop). Runs in its own network namespace; the Cyclone binding is installed
+//! into a virtual environment under target/ if `.ci/run` has not done it.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+const TEST: &str = "a_cyclone_dds_peer_hears_the_run_and_drives_a_joint";
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The Python of a virtual environment with `cyclonedds`, made if missing
+/// (outside the network namespace: pip needs the network).
+fn cyclone_python() -> PathBuf {
+    if let Some(p) = std::env::var_os("SANDSIM_CYCLONE_PYTHON") {
+        return PathBuf::from(p);
+    }
+    let venv = repo().join("target/cyclonedds-venv");
+    let python = venv.join("bin/python");
+    let ready = Command::new(&python)
+        .args(["-c", "import cyclonedds.domain"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !ready {
+        let ok = Command::new("python3")
+            .args(["-m", "venv"])
+            .arg(&venv)
+            .status()
+            .is_ok_and(|s| s.success())
+            && Command::new(venv.join("bin/pip"))
+                .args(["install", "--quiet", "cyclonedds==11.0.1"])
+                .status()
+                .is_ok_and(|s| s.success());
+        assert!(
+            ok,
+            "could not install the cyclonedds Python package into {}",
+            venv.display()
+        );
+    }
+    python
+}
+
+#[test]
+fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
+    let python = cyclone_python();
+    if !sandsim_ros2::netns::inside(TEST) {
+        return;
+    }
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("ros2_cyclone");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // The burrower on its pad, holding its joints: only the peer's command
+    // moves the ram.
+    let world = dir.join("world.toml");
+    let urdf = repo().join("robots/burrower/burrower.urdf");
+    std::fs::write(
+        &world,
+        format!(
+            "[simulation]\ntimestep = 0.001\nduration = 3.0\n\n[medium]\n\n\
+             [[robots]]\nurdf = {:?}\nposition = [0.0, 0.0, 0.02]\nfeet = [\"rig\", \"probe\"]\n\
+             gains = {{ stiffness = 5000.0, damping = 200.0 }}\n\n\
+             [ros2]\ndomain_id = 0\npublish_rate = 100.0\nreal_time_factor = 1.0\n",
+            urdf.display().to_string()
+        ),
+    )
+    .unwrap();
+    let peer = Command::new(&python)
+        .arg(repo().join("crates/sandsim/tests/ros2/cyclone_peer.py"))
+        .args(["burrower", "probe", "ram", "0.05", "5.0"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::inherit())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let out = dir.join("out");
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(&world)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let heard = peer.wait_with_output().unwrap();
+    assert!(heard.status.success());
+    let heard: serde_json::Value = serde_json::from_slice(&heard.stdout).unwrap();
+
+    // /clock: 100 Hz for 3 s, stamps increasing, the last at the end.
+    let clock: Vec<i64> = heard["clock"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_i64().unwrap())
+        .collect();
+    eprintln!(
+        "cyclone heard {} clock messages, last {} ns",
+        clock.len(),
+        clock.last().unwrap_or(&0)
+    );
+    assert!(clock.len() > 200, "{} clock messages", clock.len());
+    assert!(clock.windows(2).all(|w| w[1] > w[0]));
+    assert_eq!(*clock.last().unwrap(), 3_000_000_000);
+
+    // The probe's wrench: the run's own figures (its CSV, every step).
+    let csv = std::fs::read_to_string(out.join("robot_burrower.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let fz = header.iter().position(|h| *h == "probe_fz_n").unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let wrenches = heard["wrench"].as_array().unwrap();
+    assert!(wrenches.len() > 200);
+    let mut compared = 0;
+    for w in wrenches {
+        let t = w[0].as_i64().unwrap() as f64 * 1e-9;
+        assert_eq!(w[1], "world");
+        let row = rows.iter().find(|r| (r[0] - t).abs() < 1e-9).unwrap();
+        // The same f64 through CDR and Python's repr on one side, the CSV's
+        // shortest decimal on the other; serde_json's default float parser
+        // may round the last bit (1 ulp: 2.2e-16 relative).
+        let (got, want) = (w[4].as_f64().unwrap(), row[fz]);
+        assert!(
+            (got - want).abs() <= 4e-16 * want.abs(),
+            "at t = {t} s: {got} vs {want}"
+        );
+        compared += 1;
+    }
+    // Closed loop: the ram went where the peer asked, 5 cm down.
+    let joints = heard["joints"].as_array().unwrap();
+    let last = joints.last().unwrap();
+    assert_eq!(last[1][0], "ram");
+    let ram = last[2][0].as_f64().unwrap();
+    eprintln!("{compared} wrenches matched the run; the ram ended at {ram:.5} m (asked 0.05)");
+    // The servo (5000 N/m) holds the probe 5 cm deep against the sand's
+    // ~3 N there: within 1 mm.
+    assert!((ram - 0.05).abs() < 1e-3, "{ram}");
+}
