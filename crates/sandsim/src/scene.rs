@@ -307,7 +307,7 @@ fn ros2(raw: RawRos2, fail: Fail) -> Result<Ros2, SceneError> {
     };
     let real_time_factor = match raw.real_time_factor {
         None => d.real_time_factor,
-        Some(f) if f == 0.0 => None,
+        Some(0.0) => None,
         Some(f) => Some(positive(fail, "ros2.real_time_factor", f)?),
     };
     match raw.mode.as_deref() {
