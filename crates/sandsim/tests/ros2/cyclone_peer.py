@@ -70,6 +70,13 @@ def ns(t):
     return t.sec * 1_000_000_000 + t.nanosec
 
 
+def samples(reader):
+    """The data samples taken from `reader`: not the instance-state
+    notifications (Cyclone delivers one as an invalid sample when the writer
+    goes away at the end of the run)."""
+    return [s for s in reader.take(50) if hasattr(s, "header") or hasattr(s, "clock")]
+
+
 def main():
     namespace, foot, joint, target, seconds = sys.argv[1:6]
     qos = Qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.History.KeepLast(50))
@@ -81,12 +88,12 @@ def main():
     out = {"clock": [], "wrench": [], "joints": [], "commanded_at": None}
     start = time.time()
     while time.time() - start < float(seconds):
-        for s in clock.take(50):
+        for s in samples(clock):
             out["clock"].append(ns(s.clock))
-        for s in wrench.take(50):
+        for s in samples(wrench):
             f = s.wrench.force
             out["wrench"].append([ns(s.header.stamp), s.header.frame_id, f.x, f.y, f.z])
-        for s in joints.take(50):
+        for s in samples(joints):
             out["joints"].append([ns(s.header.stamp), list(s.name), list(s.position)])
         if out["joints"]:
             # Keep commanding (volatile QoS: until sandsim has heard it).
