@@ -238,6 +238,10 @@ pub fn simulate_with(
         r.record(&world, &sand, 0.0, dt, true)
             .map_err(|e| runtime(scene, e))?;
     }
+    if let Some(b) = &bridge {
+        b.after_step(0, 0.0, &mut robots, &world, &sand, started)
+            .map_err(|e| runtime(scene, e))?;
+    }
     for step in 1..=steps {
         sand.apply(
             &mut world.bodies,
@@ -290,7 +294,7 @@ pub fn simulate_with(
             }
         }
         if let Some(b) = &bridge {
-            b.after_step(step, time, &robots, &world, &sand, started)
+            b.after_step(step, time, &mut robots, &world, &sand, started)
                 .map_err(|e| runtime(scene, e))?;
         }
         bar.update(step, steps, time);
@@ -325,6 +329,7 @@ struct Ros2Link {
     /// Publish after every this many steps.
     every: usize,
     real_time_factor: Option<f64>,
+    lockstep_timeout: Option<f64>,
     dt: f64,
 }
 
@@ -351,32 +356,30 @@ impl Ros2Link {
             bridge,
             every: ((1.0 / (r.publish_rate * dt)).round() as usize).max(1),
             real_time_factor: r.real_time_factor,
+            lockstep_timeout: r.lockstep_timeout,
             dt,
         })
     }
 
+    /// Free run: the commands that came since the last step. (In lockstep
+    /// the commands are taken while waiting for them, in `after_step`.)
     fn take_commands(&self, robots: &mut [LiveRobot]) {
+        if self.lockstep_timeout.is_some() {
+            return;
+        }
         for (i, r) in robots.iter_mut().enumerate() {
             r.ros_commands(self.bridge.take_commands(i));
         }
     }
 
-    /// Publishes after every `every` steps, then waits until the wall clock
-    /// catches up with the paced simulation time.
-    fn after_step(
+    /// Publishes the state at `stamp`: clock, foot wrenches, joint states, tf.
+    fn publish(
         &self,
-        step: usize,
-        time: f64,
+        stamp: sandsim_ros2::msg::Time,
         robots: &[LiveRobot],
         world: &PhysicsWorld,
         sand: &GranularForces,
-        started: Instant,
     ) -> Result<(), String> {
-        if step % self.every != 0 {
-            return Ok(());
-        }
-        let stamp = sandsim_ros2::msg::Time::from_seconds(time)
-            .ok_or_else(|| format!("ros2: time {time} s has no ROS 2 stamp"))?;
         let fail = |e: sandsim_ros2::bridge::BridgeError| format!("ros2: {e}");
         self.bridge.publish_clock(stamp).map_err(fail)?;
         let mut tf = sandsim_ros2::msg::TFMessage::default();
@@ -389,13 +392,75 @@ impl Ros2Link {
                 .map_err(fail)?;
             tf.transforms.extend(r.transforms(world, stamp));
         }
-        self.bridge.publish_tf(tf).map_err(fail)?;
-        if let Some(f) = self.real_time_factor {
-            let due = Duration::from_secs_f64(time / f);
-            let elapsed = started.elapsed();
-            if due > elapsed {
-                std::thread::sleep(due - elapsed);
+        self.bridge.publish_tf(tf).map_err(fail)
+    }
+
+    /// After step `step` (ending at `time`; step 0 is the initial state):
+    /// every `every` steps, publishes the state; then, in free run, waits
+    /// until the wall clock catches up with the paced time, or, in lockstep,
+    /// until every robot's command stamped with this state's time has come
+    /// (the state is sent again every 100 ms meanwhile: a controller that
+    /// has just started may have missed it).
+    #[allow(clippy::too_many_arguments)]
+    fn after_step(
+        &self,
+        step: usize,
+        time: f64,
+        robots: &mut [LiveRobot],
+        world: &PhysicsWorld,
+        sand: &GranularForces,
+        started: Instant,
+    ) -> Result<(), String> {
+        if step % self.every != 0 {
+            return Ok(());
+        }
+        let stamp = sandsim_ros2::msg::Time::from_seconds(time)
+            .ok_or_else(|| format!("ros2: time {time} s has no ROS 2 stamp"))?;
+        self.publish(stamp, robots, world, sand)?;
+        let Some(timeout) = self.lockstep_timeout else {
+            if let Some(f) = self.real_time_factor {
+                let due = Duration::from_secs_f64(time / f);
+                let elapsed = started.elapsed();
+                if due > elapsed {
+                    std::thread::sleep(due - elapsed);
+                }
             }
+            return Ok(());
+        };
+        let waiting = Instant::now();
+        let mut answered = vec![false; robots.len()];
+        let mut sent = Instant::now();
+        while !answered.iter().all(|&a| a) {
+            for (i, r) in robots.iter_mut().enumerate() {
+                // Only the answer to this state counts (a controller may
+                // answer a repeated state twice): that keeps runs repeatable.
+                let messages: Vec<_> = self
+                    .bridge
+                    .take_commands(i)
+                    .into_iter()
+                    .filter(|m| m.header.stamp == stamp && !answered[i])
+                    .take(1)
+                    .collect();
+                answered[i] |= !messages.is_empty();
+                r.ros_commands(messages);
+            }
+            if waiting.elapsed().as_secs_f64() > timeout {
+                let missing: Vec<&str> = robots
+                    .iter()
+                    .zip(&answered)
+                    .filter(|(_, a)| !**a)
+                    .map(|(r, _)| r.name())
+                    .collect();
+                return Err(format!(
+                    "ros2 lockstep: no joint_commands stamped t = {time} s for robot(s) {} within {timeout} s (is the controller running in this DDS domain, and does it copy the state's stamp?)",
+                    missing.join(", ")
+                ));
+            }
+            if sent.elapsed() > Duration::from_millis(100) {
+                self.publish(stamp, robots, world, sand)?;
+                sent = Instant::now();
+            }
+            std::thread::sleep(Duration::from_micros(200));
         }
         Ok(())
     }

@@ -63,6 +63,7 @@ struct RawRos2 {
     publish_rate: Option<f64>,
     real_time_factor: Option<f64>,
     mode: Option<String>,
+    timeout: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -277,6 +278,10 @@ pub struct Ros2 {
     pub publish_rate: f64,
     /// Free run paced at this multiple of real time; `None`: as fast as possible.
     pub real_time_factor: Option<f64>,
+    /// Lockstep: after publishing the state at t, the run waits (at most this
+    /// many seconds of wall time) for each robot's `joint_commands` stamped t.
+    /// `None`: free run.
+    pub lockstep_timeout: Option<f64>,
 }
 
 impl Default for Ros2 {
@@ -285,6 +290,7 @@ impl Default for Ros2 {
             domain_id: 0,
             publish_rate: 100.0,
             real_time_factor: Some(1.0),
+            lockstep_timeout: None,
         }
     }
 }
@@ -310,25 +316,33 @@ fn ros2(raw: RawRos2, fail: Fail) -> Result<Ros2, SceneError> {
         Some(0.0) => None,
         Some(f) => Some(positive(fail, "ros2.real_time_factor", f)?),
     };
-    match raw.mode.as_deref() {
-        None | Some("free_run") => {}
-        Some("lockstep") => {
-            return Err(fail(
-                "ros2.mode".into(),
-                "lockstep is not implemented yet: use \"free_run\"".into(),
-            ))
+    let timeout = match raw.timeout {
+        None => 10.0,
+        Some(t) => positive(fail, "ros2.timeout", t)?,
+    };
+    let lockstep_timeout = match raw.mode.as_deref() {
+        None | Some("free_run") => {
+            if raw.timeout.is_some() {
+                return Err(fail(
+                    "ros2.timeout".into(),
+                    "is used by mode = \"lockstep\" only".into(),
+                ));
+            }
+            None
         }
+        Some("lockstep") => Some(timeout),
         Some(other) => {
             return Err(fail(
                 "ros2.mode".into(),
                 format!("unknown mode {other:?}, expected \"free_run\" or \"lockstep\""),
             ))
         }
-    }
+    };
     Ok(Ros2 {
         domain_id,
         publish_rate,
         real_time_factor,
+        lockstep_timeout,
     })
 }
 
