@@ -18,3 +18,4 @@
 pub mod bridge;
 pub mod msg;
 pub mod netns;
+pub mod record;

@@ -5,24 +5,65 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A ROS 2 message type: its package and name.
+/// A ROS 2 message type: its package, name and definition.
 pub trait RosMessage {
     /// Package, e.g. `geometry_msgs`.
     const PACKAGE: &'static str;
     /// Type name, e.g. `WrenchStamped`.
     const NAME: &'static str;
+    /// The `.msg` definition (fields only, comments left out).
+    const DEFINITION: &'static str;
+    /// The types it uses, each `(pkg/Name, definition)`, depth first.
+    const DEPENDENCIES: &'static [(&'static str, &'static str)];
 
     /// The DDS type name, e.g. `geometry_msgs::msg::dds_::WrenchStamped_`.
     fn dds_type_name() -> String {
         format!("{}::msg::dds_::{}_", Self::PACKAGE, Self::NAME)
     }
+
+    /// `pkg/msg/Name`, as MCAP and ROS 2 bags name a schema.
+    fn schema_name() -> String {
+        format!("{}/msg/{}", Self::PACKAGE, Self::NAME)
+    }
+
+    /// The full `ros2msg` schema: the definition, then each dependency after
+    /// a line of 80 `=` and `MSG: pkg/Name` (the format of ROS 2 bags).
+    fn schema() -> String {
+        let mut text = Self::DEFINITION.to_string();
+        for (name, definition) in Self::DEPENDENCIES {
+            text.push_str(&format!("{}\nMSG: {name}\n{definition}", "=".repeat(80)));
+        }
+        text
+    }
 }
 
+const TIME: (&str, &str) = ("builtin_interfaces/Time", "int32 sec\nuint32 nanosec\n");
+const HEADER: (&str, &str) = (
+    "std_msgs/Header",
+    "builtin_interfaces/Time stamp\nstring frame_id\n",
+);
+const VECTOR3: (&str, &str) = ("geometry_msgs/Vector3", "float64 x\nfloat64 y\nfloat64 z\n");
+const QUATERNION: (&str, &str) = (
+    "geometry_msgs/Quaternion",
+    "float64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n",
+);
+const WRENCH: (&str, &str) = ("geometry_msgs/Wrench", "Vector3 force\nVector3 torque\n");
+const TRANSFORM: (&str, &str) = (
+    "geometry_msgs/Transform",
+    "Vector3 translation\nQuaternion rotation\n",
+);
+const TRANSFORM_STAMPED: (&str, &str) = (
+    "geometry_msgs/TransformStamped",
+    "std_msgs/Header header\nstring child_frame_id\nTransform transform\n",
+);
+
 macro_rules! ros_message {
-    ($t:ty, $package:literal, $name:literal) => {
+    ($t:ty, $package:literal, $name:literal, $definition:expr, [$($dep:expr),*]) => {
         impl RosMessage for $t {
             const PACKAGE: &'static str = $package;
             const NAME: &'static str = $name;
+            const DEFINITION: &'static str = $definition;
+            const DEPENDENCIES: &'static [(&'static str, &'static str)] = &[$($dep),*];
         }
     };
 }
@@ -37,7 +78,7 @@ pub struct Time {
     /// Nanoseconds within the second, below 1e9.
     pub nanosec: u32,
 }
-ros_message!(Time, "builtin_interfaces", "Time");
+ros_message!(Time, "builtin_interfaces", "Time", TIME.1, []);
 
 impl Time {
     /// The time `seconds` (s) rounded to the nearest nanosecond; `None` if it
@@ -78,7 +119,7 @@ pub struct Header {
     /// The frame the data is expressed in.
     pub frame_id: String,
 }
-ros_message!(Header, "std_msgs", "Header");
+ros_message!(Header, "std_msgs", "Header", HEADER.1, [TIME]);
 
 /// `rosgraph_msgs/msg/Clock`
 /// (<https://github.com/ros2/rcl_interfaces/blob/jazzy/rosgraph_msgs/msg/Clock.msg>):
@@ -88,7 +129,13 @@ pub struct Clock {
     /// The simulation time.
     pub clock: Time,
 }
-ros_message!(Clock, "rosgraph_msgs", "Clock");
+ros_message!(
+    Clock,
+    "rosgraph_msgs",
+    "Clock",
+    "builtin_interfaces/Time clock\n",
+    [TIME]
+);
 
 /// `geometry_msgs/msg/Vector3`
 /// (<https://github.com/ros2/common_interfaces/blob/jazzy/geometry_msgs/msg/Vector3.msg>):
@@ -102,7 +149,7 @@ pub struct Vector3 {
     /// z component.
     pub z: f64,
 }
-ros_message!(Vector3, "geometry_msgs", "Vector3");
+ros_message!(Vector3, "geometry_msgs", "Vector3", VECTOR3.1, []);
 
 impl From<nalgebra::Vector3<f64>> for Vector3 {
     fn from(v: nalgebra::Vector3<f64>) -> Self {
@@ -128,7 +175,7 @@ pub struct Quaternion {
     /// Scalar part.
     pub w: f64,
 }
-ros_message!(Quaternion, "geometry_msgs", "Quaternion");
+ros_message!(Quaternion, "geometry_msgs", "Quaternion", QUATERNION.1, []);
 
 impl Default for Quaternion {
     fn default() -> Self {
@@ -151,7 +198,7 @@ pub struct Wrench {
     /// Torque, N m.
     pub torque: Vector3,
 }
-ros_message!(Wrench, "geometry_msgs", "Wrench");
+ros_message!(Wrench, "geometry_msgs", "Wrench", WRENCH.1, [VECTOR3]);
 
 /// `geometry_msgs/msg/WrenchStamped`
 /// (<https://github.com/ros2/common_interfaces/blob/jazzy/geometry_msgs/msg/WrenchStamped.msg>):
@@ -163,7 +210,13 @@ pub struct WrenchStamped {
     /// The wrench.
     pub wrench: Wrench,
 }
-ros_message!(WrenchStamped, "geometry_msgs", "WrenchStamped");
+ros_message!(
+    WrenchStamped,
+    "geometry_msgs",
+    "WrenchStamped",
+    "std_msgs/Header header\nWrench wrench\n",
+    [HEADER, TIME, WRENCH, VECTOR3]
+);
 
 impl WrenchStamped {
     /// A granular wrench of sandsim (force in N, torque in N m about
@@ -193,7 +246,13 @@ pub struct Transform {
     /// Rotation.
     pub rotation: Quaternion,
 }
-ros_message!(Transform, "geometry_msgs", "Transform");
+ros_message!(
+    Transform,
+    "geometry_msgs",
+    "Transform",
+    TRANSFORM.1,
+    [VECTOR3, QUATERNION]
+);
 
 impl From<&nalgebra::Isometry3<f64>> for Transform {
     fn from(iso: &nalgebra::Isometry3<f64>) -> Self {
@@ -222,7 +281,13 @@ pub struct TransformStamped {
     /// Pose of the child frame in the parent frame.
     pub transform: Transform,
 }
-ros_message!(TransformStamped, "geometry_msgs", "TransformStamped");
+ros_message!(
+    TransformStamped,
+    "geometry_msgs",
+    "TransformStamped",
+    TRANSFORM_STAMPED.1,
+    [HEADER, TIME, TRANSFORM, VECTOR3, QUATERNION]
+);
 
 /// `tf2_msgs/msg/TFMessage`
 /// (<https://github.com/ros2/geometry2/blob/jazzy/tf2_msgs/msg/TFMessage.msg>):
@@ -232,7 +297,20 @@ pub struct TFMessage {
     /// The transforms.
     pub transforms: Vec<TransformStamped>,
 }
-ros_message!(TFMessage, "tf2_msgs", "TFMessage");
+ros_message!(
+    TFMessage,
+    "tf2_msgs",
+    "TFMessage",
+    "geometry_msgs/TransformStamped[] transforms\n",
+    [
+        TRANSFORM_STAMPED,
+        HEADER,
+        TIME,
+        TRANSFORM,
+        VECTOR3,
+        QUATERNION
+    ]
+);
 
 /// `sensor_msgs/msg/JointState`
 /// (<https://github.com/ros2/common_interfaces/blob/jazzy/sensor_msgs/msg/JointState.msg>):
@@ -252,4 +330,10 @@ pub struct JointState {
     /// Efforts, N m or N.
     pub effort: Vec<f64>,
 }
-ros_message!(JointState, "sensor_msgs", "JointState");
+ros_message!(
+    JointState,
+    "sensor_msgs",
+    "JointState",
+    "std_msgs/Header header\nstring[] name\nfloat64[] position\nfloat64[] velocity\nfloat64[] effort\n",
+    [HEADER, TIME]
+);

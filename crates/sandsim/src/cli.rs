@@ -37,6 +37,10 @@ enum Command {
         /// domain 0, 100 Hz, paced at real time).
         #[arg(long)]
         ros2: bool,
+        /// Record the bridge's messages (ROS 2 CDR, with their schemas) to
+        /// this MCAP file, with or without --ros2.
+        #[arg(long, value_name = "FILE.mcap")]
+        record: Option<PathBuf>,
     },
     /// The granular wrench on every body of a world at its initial state (no stepping).
     Force {
@@ -121,8 +125,16 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             out,
             json,
             ros2,
+            record,
         }) => {
             let mut scene = scene::load(&world)?;
+            if record.is_some() && scene.robots.is_empty() {
+                return Err(Failure::Input(format!(
+                    "{}: --record: the recording holds robots' feet and joints: this world has no [[robots]]",
+                    world.display()
+                )));
+            }
+            scene.record = record;
             if ros2 && scene.ros2.is_none() {
                 if scene.robots.is_empty() {
                     return Err(Failure::Input(format!(

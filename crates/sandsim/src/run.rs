@@ -216,10 +216,11 @@ pub fn simulate_with(
             .unwrap_or_default(),
         progress,
     );
-    // The ROS 2 bridge, only where the world asks for it.
-    let bridge = match &scene.ros2 {
-        Some(r) => Some(Ros2Link::start(scene, r, &robots, dt)?),
-        None => None,
+    // The ROS 2 bridge and the MCAP recording, only where asked for.
+    let mut bridge = if scene.ros2.is_some() || scene.record.is_some() {
+        Some(Ros2Link::start(scene, &robots, dt)?)
+    } else {
+        None
     };
     let started = Instant::now();
     for (l, body) in live.iter_mut().zip(&scene.bodies) {
@@ -238,7 +239,7 @@ pub fn simulate_with(
         r.record(&world, &sand, 0.0, dt, true)
             .map_err(|e| runtime(scene, e))?;
     }
-    if let Some(b) = &bridge {
+    if let Some(b) = &mut bridge {
         b.after_step(0, 0.0, &mut robots, &world, &sand, started)
             .map_err(|e| runtime(scene, e))?;
     }
@@ -293,13 +294,16 @@ pub fn simulate_with(
                 return Err(runtime(scene, e));
             }
         }
-        if let Some(b) = &bridge {
+        if let Some(b) = &mut bridge {
             b.after_step(step, time, &mut robots, &world, &sand, started)
                 .map_err(|e| runtime(scene, e))?;
         }
         bar.update(step, steps, time);
     }
     bar.finish();
+    if let Some(b) = bridge {
+        b.finish().map_err(|e| runtime(scene, e))?;
+    }
     let wall_time = started.elapsed().as_secs_f64();
     let bodies = live
         .into_iter()
@@ -323,9 +327,13 @@ pub fn simulate_with(
     })
 }
 
-/// The bridge of a run: which steps publish and how the run is paced.
+/// The bridge and the recording of a run: which steps publish, where to,
+/// and how the run is paced.
 struct Ros2Link {
-    bridge: sandsim_ros2::bridge::Bridge,
+    bridge: Option<sandsim_ros2::bridge::Bridge>,
+    recorder: Option<sandsim_ros2::record::Recorder>,
+    /// Each robot's namespace, e.g. `/hexapod`.
+    namespaces: Vec<String>,
     /// Publish after every this many steps.
     every: usize,
     real_time_factor: Option<f64>,
@@ -334,65 +342,115 @@ struct Ros2Link {
 }
 
 impl Ros2Link {
-    fn start(
-        scene: &Scene,
-        r: &crate::scene::Ros2,
-        robots: &[LiveRobot],
-        dt: f64,
-    ) -> Result<Ros2Link, Failure> {
-        let config = sandsim_ros2::bridge::BridgeConfig {
-            domain_id: r.domain_id,
-            robots: robots
-                .iter()
-                .map(|robot| sandsim_ros2::bridge::RobotConfig {
-                    namespace: format!("/{}", robot.name()),
-                    feet: robot.foot_links(),
-                })
-                .collect(),
+    fn start(scene: &Scene, robots: &[LiveRobot], dt: f64) -> Result<Ros2Link, Failure> {
+        let namespaces: Vec<String> = robots.iter().map(|r| format!("/{}", r.name())).collect();
+        let bridge =
+            match &scene.ros2 {
+                Some(r) => {
+                    let config = sandsim_ros2::bridge::BridgeConfig {
+                        domain_id: r.domain_id,
+                        robots: robots
+                            .iter()
+                            .zip(&namespaces)
+                            .map(|(robot, ns)| sandsim_ros2::bridge::RobotConfig {
+                                namespace: ns.clone(),
+                                feet: robot.foot_links(),
+                            })
+                            .collect(),
+                    };
+                    Some(sandsim_ros2::bridge::Bridge::new(&config).map_err(|e| {
+                        Failure::Input(format!("{}: ros2: {e}", scene.file.display()))
+                    })?)
+                }
+                None => None,
+            };
+        let recorder = match &scene.record {
+            Some(path) => Some(
+                sandsim_ros2::record::Recorder::create(path)
+                    .map_err(|e| Failure::Runtime(anyhow::anyhow!("--record: {e}")))?,
+            ),
+            None => None,
         };
-        let bridge = sandsim_ros2::bridge::Bridge::new(&config)
-            .map_err(|e| Failure::Input(format!("{}: ros2: {e}", scene.file.display())))?;
+        let r = scene.ros2.clone().unwrap_or_else(|| crate::scene::Ros2 {
+            // Recording alone: as fast as possible.
+            real_time_factor: None,
+            ..crate::scene::Ros2::default()
+        });
         Ok(Ros2Link {
             bridge,
+            recorder,
+            namespaces,
             every: ((1.0 / (r.publish_rate * dt)).round() as usize).max(1),
             real_time_factor: r.real_time_factor,
-            lockstep_timeout: r.lockstep_timeout,
+            lockstep_timeout: scene.ros2.as_ref().and(r.lockstep_timeout),
             dt,
         })
+    }
+
+    /// Closes the recording.
+    fn finish(self) -> Result<(), String> {
+        match self.recorder {
+            Some(r) => r.finish().map_err(|e| format!("--record: {e}")),
+            None => Ok(()),
+        }
     }
 
     /// Free run: the commands that came since the last step. (In lockstep
     /// the commands are taken while waiting for them, in `after_step`.)
     fn take_commands(&self, robots: &mut [LiveRobot]) {
+        let Some(bridge) = &self.bridge else { return };
         if self.lockstep_timeout.is_some() {
             return;
         }
         for (i, r) in robots.iter_mut().enumerate() {
-            r.ros_commands(self.bridge.take_commands(i));
+            r.ros_commands(bridge.take_commands(i));
         }
     }
 
-    /// Publishes the state at `stamp`: clock, foot wrenches, joint states, tf.
+    /// Publishes (and records) the state at `stamp`: clock, foot wrenches,
+    /// joint states, tf.
     fn publish(
-        &self,
+        &mut self,
         stamp: sandsim_ros2::msg::Time,
         robots: &[LiveRobot],
         world: &PhysicsWorld,
         sand: &GranularForces,
     ) -> Result<(), String> {
         let fail = |e: sandsim_ros2::bridge::BridgeError| format!("ros2: {e}");
-        self.bridge.publish_clock(stamp).map_err(fail)?;
-        let mut tf = sandsim_ros2::msg::TFMessage::default();
-        for (i, r) in robots.iter().enumerate() {
-            self.bridge
-                .publish_wrenches(i, &r.foot_wrenches(world, sand, stamp))
-                .map_err(fail)?;
-            self.bridge
-                .publish_joint_states(i, r.joint_state(world, stamp, self.dt))
-                .map_err(fail)?;
-            tf.transforms.extend(r.transforms(world, stamp));
+        let record = |e: sandsim_ros2::record::RecordError| format!("--record: {e}");
+        let ns = stamp.sec as u64 * 1_000_000_000 + stamp.nanosec as u64;
+        let clock = sandsim_ros2::msg::Clock { clock: stamp };
+        if let Some(b) = &self.bridge {
+            b.publish_clock(stamp).map_err(fail)?;
         }
-        self.bridge.publish_tf(tf).map_err(fail)
+        if let Some(r) = &mut self.recorder {
+            r.record("/clock", ns, &clock).map_err(record)?;
+        }
+        let mut tf = sandsim_ros2::msg::TFMessage::default();
+        for (i, robot) in robots.iter().enumerate() {
+            let wrenches = robot.foot_wrenches(world, sand, stamp);
+            let joints = robot.joint_state(world, stamp, self.dt);
+            if let Some(r) = &mut self.recorder {
+                for (link, w) in robot.foot_links().iter().zip(&wrenches) {
+                    let topic = format!("{}/{link}/granular_wrench", self.namespaces[i]);
+                    r.record(&topic, ns, w).map_err(record)?;
+                }
+                let topic = format!("{}/joint_states", self.namespaces[i]);
+                r.record(&topic, ns, &joints).map_err(record)?;
+            }
+            if let Some(b) = &self.bridge {
+                b.publish_wrenches(i, &wrenches).map_err(fail)?;
+                b.publish_joint_states(i, joints).map_err(fail)?;
+            }
+            tf.transforms.extend(robot.transforms(world, stamp));
+        }
+        if let Some(r) = &mut self.recorder {
+            r.record("/tf", ns, &tf).map_err(record)?;
+        }
+        if let Some(b) = &self.bridge {
+            b.publish_tf(tf).map_err(fail)?;
+        }
+        Ok(())
     }
 
     /// After step `step` (ending at `time`; step 0 is the initial state):
@@ -403,7 +461,7 @@ impl Ros2Link {
     /// has just started may have missed it).
     #[allow(clippy::too_many_arguments)]
     fn after_step(
-        &self,
+        &mut self,
         step: usize,
         time: f64,
         robots: &mut [LiveRobot],
@@ -417,7 +475,7 @@ impl Ros2Link {
         let stamp = sandsim_ros2::msg::Time::from_seconds(time)
             .ok_or_else(|| format!("ros2: time {time} s has no ROS 2 stamp"))?;
         self.publish(stamp, robots, world, sand)?;
-        let Some(timeout) = self.lockstep_timeout else {
+        let (Some(timeout), Some(_)) = (self.lockstep_timeout, &self.bridge) else {
             if let Some(f) = self.real_time_factor {
                 let due = Duration::from_secs_f64(time / f);
                 let elapsed = started.elapsed();
@@ -436,7 +494,9 @@ impl Ros2Link {
                 // answer a repeated state twice): that keeps runs repeatable.
                 let messages: Vec<_> = self
                     .bridge
-                    .take_commands(i)
+                    .as_ref()
+                    .map(|b| b.take_commands(i))
+                    .unwrap_or_default()
                     .into_iter()
                     .filter(|m| m.header.stamp == stamp && !answered[i])
                     .take(1)

@@ -267,6 +267,9 @@ pub struct Scene {
     pub robots: Vec<crate::robots::Robot>,
     /// The ROS 2 bridge, if the world (or `sandsim run --ros2`) asks for it.
     pub ros2: Option<Ros2>,
+    /// Where to record the bridge's messages (MCAP); set by `sandsim run
+    /// --record FILE`, not a scene-file key.
+    pub record: Option<PathBuf>,
 }
 
 /// The `[ros2]` table: how the bridge runs.
@@ -435,6 +438,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
         bodies,
         robots,
         ros2,
+        record: None,
     })
 }
 

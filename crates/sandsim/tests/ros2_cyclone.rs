@@ -2,51 +2,19 @@
 //! DDS (its Python binding, tests/ros2/cyclone_peer.py) receives `/clock`,
 //! the burrower's foot wrench and joint states from `sandsim run --ros2` with
 //! the values the run reports, and its joint command moves the ram (closed
-//! loop). Runs in its own network namespace; the Cyclone binding is installed
-//! into a virtual environment under target/ if `.ci/run` has not done it.
-use std::path::{Path, PathBuf};
+//! loop). Runs in its own network namespace.
+mod common;
+
+use std::path::Path;
 use std::process::{Command, Stdio};
+
+use common::repo;
 
 const TEST: &str = "a_cyclone_dds_peer_hears_the_run_and_drives_a_joint";
 
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The Python of a virtual environment with `cyclonedds`, made if missing
-/// (outside the network namespace: pip needs the network).
-fn cyclone_python() -> PathBuf {
-    if let Some(p) = std::env::var_os("SANDSIM_CYCLONE_PYTHON") {
-        return PathBuf::from(p);
-    }
-    let venv = repo().join("target/cyclonedds-venv");
-    let python = venv.join("bin/python");
-    let ready = Command::new(&python)
-        .args(["-c", "import cyclonedds.domain"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !ready {
-        let ok = Command::new("python3")
-            .args(["-m", "venv"])
-            .arg(&venv)
-            .status()
-            .is_ok_and(|s| s.success())
-            && Command::new(venv.join("bin/pip"))
-                .args(["install", "--quiet", "cyclonedds==11.0.1"])
-                .status()
-                .is_ok_and(|s| s.success());
-        assert!(
-            ok,
-            "could not install the cyclonedds Python package into {}",
-            venv.display()
-        );
-    }
-    python
-}
-
 #[test]
 fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
-    let python = cyclone_python();
+    let python = common::python();
     if !sandsim_ros2::netns::inside(TEST) {
         return;
     }
