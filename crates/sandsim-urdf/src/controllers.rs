@@ -93,10 +93,18 @@ pub struct Controller {
     cycle: Option<(u64, f64, Option<f64>)>,
 }
 
-/// Angle of a Buehler clock at phase `p` (in cycles, unwrapped) and its rate
-/// per cycle: stance from -sweep/2 to +sweep/2 over the duty fraction, centred
-/// on phase 0, then the rest of the turn.
-fn buehler(p: f64, sweep: f64, duty: f64) -> (f64, f64) {
+/// Angle (rad, unwrapped) of RHex's Buehler clock at phase `p` (in cycles)
+/// and its rate (rad per cycle): stance from -sweep/2 to +sweep/2 over the
+/// duty fraction, centred on phase 0, then the rest of the turn.
+///
+/// ```
+/// use sandsim_urdf::controllers::buehler;
+/// let (angle, _) = buehler(0.0, 1.0, 0.5);
+/// assert_eq!(angle, 0.0);
+/// let (turned, _) = buehler(1.0, 1.0, 0.5);
+/// assert!((turned - std::f64::consts::TAU).abs() < 1e-12);
+/// ```
+pub fn buehler(p: f64, sweep: f64, duty: f64) -> (f64, f64) {
     // Shift so that each cycle starts at the beginning of stance.
     let q = p + duty / 2.0;
     let turns = q.floor();
