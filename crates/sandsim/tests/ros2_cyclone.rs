@@ -5,7 +5,6 @@
 //! loop). Runs in its own network namespace.
 mod common;
 
-use std::path::Path;
 use std::process::{Command, Stdio};
 
 use common::repo;
@@ -18,24 +17,12 @@ fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
     if !sandsim_ros2::netns::inside(TEST) {
         return;
     }
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("ros2_cyclone");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    // The burrower on its pad, holding its joints: only the peer's command
-    // moves the ram.
-    let world = dir.join("world.toml");
-    let urdf = repo().join("robots/burrower/burrower.urdf");
-    std::fs::write(
-        &world,
-        format!(
-            "[simulation]\ntimestep = 0.001\nduration = 3.0\n\n[medium]\n\n\
-             [[robots]]\nurdf = {:?}\nposition = [0.0, 0.0, 0.02]\nfeet = [\"rig\", \"probe\"]\n\
-             gains = {{ stiffness = 5000.0, damping = 200.0 }}\n\n\
-             [ros2]\ndomain_id = 0\npublish_rate = 100.0\nreal_time_factor = 1.0\n",
-            urdf.display().to_string()
-        ),
-    )
-    .unwrap();
+    let dir = common::workdir("ros2_cyclone");
+    let world = common::burrower_world(
+        &dir,
+        3.0,
+        "domain_id = 0\npublish_rate = 100.0\nreal_time_factor = 1.0",
+    );
     let peer = Command::new(&python)
         .arg(repo().join("crates/sandsim/tests/ros2/cyclone_peer.py"))
         .args(["burrower", "probe", "ram", "0.05", "5.0"])
@@ -78,24 +65,17 @@ fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
     assert_eq!(*clock.last().unwrap(), 3_000_000_000);
 
     // The probe's wrench: the run's own figures (its CSV, every step).
-    let csv = std::fs::read_to_string(out.join("robot_burrower.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let fz = header.iter().position(|h| *h == "probe_fz_n").unwrap();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
+    let fz = common::csv_column(&out.join("robot_burrower.csv"), "probe_fz_n");
     let wrenches = heard["wrench"].as_array().unwrap();
     assert!(wrenches.len() > 200);
     let mut compared = 0;
     for w in wrenches {
         let t = w[0].as_i64().unwrap() as f64 * 1e-9;
         assert_eq!(w[1], "world");
-        let row = rows.iter().find(|r| (r[0] - t).abs() < 1e-9).unwrap();
         // The same f64 through CDR and Python's repr on one side, the CSV's
         // shortest decimal on the other; serde_json's default float parser
         // may round the last bit (1 ulp: 2.2e-16 relative).
-        let (got, want) = (w[4].as_f64().unwrap(), row[fz]);
+        let (got, want) = (w[4].as_f64().unwrap(), common::at(&fz, t));
         assert!(
             (got - want).abs() <= 4e-16 * want.abs(),
             "at t = {t} s: {got} vs {want}"

@@ -4,23 +4,16 @@
 //! node in this test) ramps the burrower's ram to 10 cm over the first second
 //! of simulated time, answering each state with its stamp. Runs in its own
 //! network namespace.
-use std::path::{Path, PathBuf};
+mod common;
+
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use ros2_client::qos::{Durability, History, WhenFull};
-use ros2_client::{
-    Context, ContextOptions, MessageTypeName, Name, NodeName, NodeOptions, QosProfile,
-};
 use sandsim_ros2::msg::JointState;
 
 const TEST: &str = "the_same_controller_in_lockstep_gives_the_same_run";
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// The ram's target for the state at `t` (s): 0.1 m t / 1 s, then 0.1 m.
 fn target(t: f64) -> f64 {
@@ -30,37 +23,14 @@ fn target(t: f64) -> f64 {
 /// Answers every joint state of the burrower until `stop`; returns how many.
 fn controller(stop: Arc<AtomicBool>) -> std::thread::JoinHandle<usize> {
     std::thread::spawn(move || {
-        let qos = QosProfile::publisher_default()
-            .reliability_reliable(WhenFull::DEFAULT)
-            .durability(Durability::Volatile)
-            .history(History::KeepLast { depth: 10 });
-        let context = Context::with_options(ContextOptions::new().domain_id(3)).unwrap();
-        let mut node = context
-            .new_node(
-                NodeName::new("/", "controller").unwrap(),
-                NodeOptions::new().enable_rosout(false),
-            )
+        let mut peer = common::Peer::new("controller", 3);
+        let t = peer.joint_topic("/burrower", "joint_states");
+        let states = peer
+            .node
+            .create_subscription::<JointState>(&t, None)
             .unwrap();
-        let states = node
-            .create_topic(
-                &Name::new("/burrower", "joint_states").unwrap(),
-                MessageTypeName::new("sensor_msgs", "JointState"),
-                &qos,
-            )
-            .unwrap();
-        let states = node
-            .create_subscription::<JointState>(&states, None)
-            .unwrap();
-        let commands = node
-            .create_topic(
-                &Name::new("/burrower", "joint_commands").unwrap(),
-                MessageTypeName::new("sensor_msgs", "JointState"),
-                &qos,
-            )
-            .unwrap();
-        let commands = node
-            .create_publisher::<JointState>(&commands, None)
-            .unwrap();
+        let t = peer.joint_topic("/burrower", "joint_commands");
+        let commands = peer.node.create_publisher::<JointState>(&t, None).unwrap();
         let mut answered = 0;
         while !stop.load(Ordering::Relaxed) {
             match states.take() {
@@ -87,22 +57,12 @@ fn the_same_controller_in_lockstep_gives_the_same_run() {
     if !sandsim_ros2::netns::inside(TEST) {
         return;
     }
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("ros2_lockstep");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let world = dir.join("world.toml");
-    let urdf = repo().join("robots/burrower/burrower.urdf");
-    std::fs::write(
-        &world,
-        format!(
-            "[simulation]\ntimestep = 0.001\nduration = 1.5\n\n[medium]\n\n\
-             [[robots]]\nurdf = {:?}\nposition = [0.0, 0.0, 0.02]\nfeet = [\"rig\", \"probe\"]\n\
-             gains = {{ stiffness = 5000.0, damping = 200.0 }}\n\n\
-             [ros2]\ndomain_id = 3\npublish_rate = 100.0\nmode = \"lockstep\"\ntimeout = 20.0\n",
-            urdf.display().to_string()
-        ),
-    )
-    .unwrap();
+    let dir = common::workdir("ros2_lockstep");
+    let world = common::burrower_world(
+        &dir,
+        1.5,
+        "domain_id = 3\npublish_rate = 100.0\nmode = \"lockstep\"\ntimeout = 20.0",
+    );
     let stop = Arc::new(AtomicBool::new(false));
     let answering = controller(stop.clone());
     let mut csvs = Vec::new();

@@ -10,9 +10,7 @@ use std::process::Command;
 #[test]
 fn an_independent_reader_decodes_the_recording_to_the_run() {
     let python = common::python();
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("ros2_record");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::workdir("ros2_record");
     let world = dir.join("world.toml");
     let text = std::fs::read_to_string(common::repo().join("worlds/burrower.toml")).unwrap();
     let urdf = common::repo().join("robots/burrower/burrower.urdf");
@@ -80,22 +78,15 @@ fn an_independent_reader_decodes_the_recording_to_the_run() {
         assert_eq!(m[1].as_i64().unwrap(), ns);
     }
     // The probe's wrench at each recorded time equals the run's CSV row.
-    let csv = std::fs::read_to_string(out.join("robot_burrower.csv")).unwrap();
-    let mut lines = csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let fz = header.iter().position(|h| *h == "probe_fz_n").unwrap();
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
+    let fz = common::csv_column(&out.join("robot_burrower.csv"), "probe_fz_n");
     let wrenches = topics["/burrower/probe/granular_wrench"]["messages"]
         .as_array()
         .unwrap();
     for m in wrenches {
         let t = m[0].as_i64().unwrap() as f64 * 1e-9;
-        let row = rows.iter().find(|r| (r[0] - t).abs() < 1e-9).unwrap();
         assert_eq!(m[1][0], "world");
         // The same f64 (serde_json's parser may round the last bit).
-        let (got, want) = (m[1][3].as_f64().unwrap(), row[fz]);
+        let (got, want) = (m[1][3].as_f64().unwrap(), common::at(&fz, t));
         assert!(
             (got - want).abs() <= 4e-16 * want.abs().max(1e-300),
             "t = {t}: {got} vs {want}"

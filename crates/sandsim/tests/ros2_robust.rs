@@ -3,23 +3,16 @@
 //! (refused: they never reach the physics) and a subscriber that disappears
 //! mid-run. The run ends normally and the last valid command holds. Runs in
 //! its own network namespace.
-use std::path::{Path, PathBuf};
+mod common;
+
 use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
 
-use ros2_client::qos::{Durability, History, WhenFull};
-use ros2_client::{
-    Context, ContextOptions, MessageTypeName, Name, NodeName, NodeOptions, QosProfile,
-};
 use sandsim_ros2::msg::JointState;
 
 const TEST: &str = "a_flood_of_bad_commands_and_a_vanishing_subscriber_do_no_harm";
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 fn command(joint: &str, position: f64) -> JointState {
     JointState {
@@ -34,34 +27,15 @@ fn command(joint: &str, position: f64) -> JointState {
 /// comes and goes. Returns how many commands it sent.
 fn peer(stop: Arc<AtomicBool>) -> std::thread::JoinHandle<usize> {
     std::thread::spawn(move || {
-        let qos = QosProfile::publisher_default()
-            .reliability_reliable(WhenFull::DEFAULT)
-            .durability(Durability::Volatile)
-            .history(History::KeepLast { depth: 10 });
-        let context = Context::with_options(ContextOptions::new().domain_id(4)).unwrap();
-        let mut node = context
-            .new_node(
-                NodeName::new("/", "rude_peer").unwrap(),
-                NodeOptions::new().enable_rosout(false),
-            )
-            .unwrap();
-        let joint_state = MessageTypeName::new("sensor_msgs", "JointState");
-        let t = node
-            .create_topic(
-                &Name::new("/burrower", "joint_commands").unwrap(),
-                joint_state.clone(),
-                &qos,
-            )
-            .unwrap();
-        let commands = node.create_publisher::<JointState>(&t, None).unwrap();
-        let t = node
-            .create_topic(
-                &Name::new("/burrower", "joint_states").unwrap(),
-                joint_state,
-                &qos,
-            )
-            .unwrap();
-        let mut listener = Some(node.create_subscription::<JointState>(&t, None).unwrap());
+        let mut peer = common::Peer::new("rude_peer", 4);
+        let t = peer.joint_topic("/burrower", "joint_commands");
+        let commands = peer.node.create_publisher::<JointState>(&t, None).unwrap();
+        let t = peer.joint_topic("/burrower", "joint_states");
+        let mut listener = Some(
+            peer.node
+                .create_subscription::<JointState>(&t, None)
+                .unwrap(),
+        );
         let mut sent = 0;
         let start = std::time::Instant::now();
         while !stop.load(Ordering::Relaxed) {
@@ -90,22 +64,12 @@ fn a_flood_of_bad_commands_and_a_vanishing_subscriber_do_no_harm() {
     if !sandsim_ros2::netns::inside(TEST) {
         return;
     }
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("ros2_robust");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let world = dir.join("world.toml");
-    let urdf = repo().join("robots/burrower/burrower.urdf");
-    std::fs::write(
-        &world,
-        format!(
-            "[simulation]\ntimestep = 0.001\nduration = 2.0\n\n[medium]\n\n\
-             [[robots]]\nurdf = {:?}\nposition = [0.0, 0.0, 0.02]\nfeet = [\"rig\", \"probe\"]\n\
-             gains = {{ stiffness = 5000.0, damping = 200.0 }}\n\n\
-             [ros2]\ndomain_id = 4\npublish_rate = 500.0\nreal_time_factor = 1.0\n",
-            urdf.display().to_string()
-        ),
-    )
-    .unwrap();
+    let dir = common::workdir("ros2_robust");
+    let world = common::burrower_world(
+        &dir,
+        2.0,
+        "domain_id = 4\npublish_rate = 500.0\nreal_time_factor = 1.0",
+    );
     let stop = Arc::new(AtomicBool::new(false));
     let flooding = peer(stop.clone());
     let out = dir.join("out");

@@ -23,9 +23,7 @@ fn the_example_controller_walks_the_hexapod_through_the_topics() {
         .unwrap()
         .join("examples/walker");
     assert!(walker.exists(), "{} not built", walker.display());
-    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("ros2_walker");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::workdir("ros2_walker");
     let text = std::fs::read_to_string(common::repo().join("worlds/hexapod.toml")).unwrap();
     let urdf = common::repo().join("robots/hexapod/hexapod.urdf");
     let table = text.find("[robots.controller]").unwrap();

@@ -43,3 +43,95 @@ pub fn python() -> PathBuf {
     }
     python
 }
+
+/// A fresh folder `name` under cargo's per-target temporary directory.
+pub fn workdir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Writes `dir/world.toml`: the burrower on its pad holding its joints (only
+/// ROS 2 commands move its ram), stepped at 1 ms for `seconds`, with the
+/// `[ros2]` lines `ros2`. Returns the file.
+pub fn burrower_world(dir: &Path, seconds: f64, ros2: &str) -> PathBuf {
+    let world = dir.join("world.toml");
+    let urdf = repo().join("robots/burrower/burrower.urdf");
+    std::fs::write(
+        &world,
+        format!(
+            "[simulation]\ntimestep = 0.001\nduration = {seconds}\n\n[medium]\n\n\
+             [[robots]]\nurdf = {:?}\nposition = [0.0, 0.0, 0.02]\nfeet = [\"rig\", \"probe\"]\n\
+             gains = {{ stiffness = 5000.0, damping = 200.0 }}\n\n[ros2]\n{ros2}\n",
+            urdf.display().to_string()
+        ),
+    )
+    .unwrap();
+    world
+}
+
+/// Column `name` of a robot CSV of `sandsim run`, with the time column:
+/// `(time s, value)` for every row.
+pub fn csv_column(file: &Path, name: &str) -> Vec<(f64, f64)> {
+    let csv = std::fs::read_to_string(file).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let k = header.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| {
+            let cells: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            (cells[0], cells[k])
+        })
+        .collect()
+}
+
+/// The value of `column` at time `t` (s), matched to 1 ns.
+pub fn at(column: &[(f64, f64)], t: f64) -> f64 {
+    column
+        .iter()
+        .find(|(time, _)| (time - t).abs() < 1e-9)
+        .unwrap_or_else(|| panic!("no row at t = {t} s"))
+        .1
+}
+
+/// A ROS 2 node `name` in `domain`, and a topic maker with the bridge's QoS.
+pub struct Peer {
+    pub node: ros2_client::Node,
+    _context: ros2_client::Context,
+}
+
+impl Peer {
+    pub fn new(name: &str, domain: u16) -> Peer {
+        let context = ros2_client::Context::with_options(
+            ros2_client::ContextOptions::new().domain_id(domain),
+        )
+        .unwrap();
+        let node = context
+            .new_node(
+                ros2_client::NodeName::new("/", name).unwrap(),
+                ros2_client::NodeOptions::new().enable_rosout(false),
+            )
+            .unwrap();
+        Peer {
+            node,
+            _context: context,
+        }
+    }
+
+    /// The sensor_msgs/JointState topic `ns/base`.
+    pub fn joint_topic(&mut self, ns: &str, base: &str) -> ros2_client::dds::rustdds::Topic {
+        use ros2_client::qos::{Durability, History, WhenFull};
+        let qos = ros2_client::QosProfile::publisher_default()
+            .reliability_reliable(WhenFull::DEFAULT)
+            .durability(Durability::Volatile)
+            .history(History::KeepLast { depth: 10 });
+        self.node
+            .create_topic(
+                &ros2_client::Name::new(ns, base).unwrap(),
+                ros2_client::MessageTypeName::new("sensor_msgs", "JointState"),
+                &qos,
+            )
+            .unwrap()
+    }
+}
