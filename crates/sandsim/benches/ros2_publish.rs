@@ -22,6 +22,7 @@ fn world(bridge: bool) -> scene::Scene {
     let mut s = scene::parse(&text, &path).unwrap();
     if bridge {
         s.ros2 = Some(scene::Ros2 {
+            namespace: None,
             domain_id: 11,
             publish_rate: 1000.0,
             real_time_factor: None,

@@ -343,7 +343,15 @@ struct Ros2Link {
 
 impl Ros2Link {
     fn start(scene: &Scene, robots: &[LiveRobot], dt: f64) -> Result<Ros2Link, Failure> {
-        let namespaces: Vec<String> = robots.iter().map(|r| format!("/{}", r.name())).collect();
+        let prefix = scene.ros2.as_ref().and_then(|r| r.namespace.clone());
+        let namespaces: Vec<String> = robots
+            .iter()
+            .map(|r| match (&prefix, robots.len()) {
+                (Some(ns), 1) => ns.clone(),
+                (Some(ns), _) => format!("{}/{}", ns.trim_end_matches('/'), r.name()),
+                (None, _) => format!("/{}", r.name()),
+            })
+            .collect();
         let bridge =
             match &scene.ros2 {
                 Some(r) => {

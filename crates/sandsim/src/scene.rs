@@ -59,6 +59,7 @@ struct RawScene {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawRos2 {
+    namespace: Option<String>,
     domain_id: Option<i64>,
     publish_rate: Option<f64>,
     real_time_factor: Option<f64>,
@@ -275,6 +276,10 @@ pub struct Scene {
 /// The `[ros2]` table: how the bridge runs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Ros2 {
+    /// ROS 2 namespace of the robots' topics, e.g. `/sim`: a world's only
+    /// robot publishes under it, several robots under `<namespace>/<robot>`;
+    /// `None`: each robot under `/<robot name>`.
+    pub namespace: Option<String>,
     /// DDS domain id (ROS_DOMAIN_ID), 0 to 232.
     pub domain_id: u16,
     /// Messages per second on every topic, Hz (at most one per step).
@@ -290,6 +295,7 @@ pub struct Ros2 {
 impl Default for Ros2 {
     fn default() -> Self {
         Ros2 {
+            namespace: None,
             domain_id: 0,
             publish_rate: 100.0,
             real_time_factor: Some(1.0),
@@ -341,7 +347,27 @@ fn ros2(raw: RawRos2, fail: Fail) -> Result<Ros2, SceneError> {
             ))
         }
     };
+    let namespace = match raw.namespace {
+        None => None,
+        Some(ns) => {
+            let valid = ns.starts_with('/')
+                && ns[1..].split('/').all(|part| {
+                    part.chars()
+                        .next()
+                        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                        && part.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                });
+            if !valid {
+                return Err(fail(
+                    "ros2.namespace".into(),
+                    format!("{ns:?} is not a ROS 2 namespace: /name[/name...], names of letters, digits and _ not starting with a digit"),
+                ));
+            }
+            Some(ns)
+        }
+    };
     Ok(Ros2 {
+        namespace,
         domain_id,
         publish_rate,
         real_time_factor,

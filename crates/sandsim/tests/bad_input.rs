@@ -702,3 +702,13 @@ fn ros2_without_a_robot() {
     );
     assert!(line.contains("no [[robots]]"), "{line}");
 }
+
+#[test]
+fn ros2_namespace_invalid() {
+    rejects(
+        "ros2_namespace",
+        &format!("{}\n[ros2]\nnamespace = \"lab/1st\"\n", robot("")),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "ros2.namespace",
+    );
+}

@@ -1,7 +1,7 @@
 //! Lockstep: the run advances one control period only once the controller's
 //! command for the state it published has come, so the same controller run
 //! twice gives byte-identical trajectories. The controller here (a ros2-client
-//! node in this test) ramps the burrower's ram to 10 cm over the first second
+//! node in this test, on the world's namespace `/lab`) ramps the burrower's ram to 10 cm over the first second
 //! of simulated time, answering each state with its stamp. Runs in its own
 //! network namespace.
 mod common;
@@ -24,12 +24,12 @@ fn target(t: f64) -> f64 {
 fn controller(stop: Arc<AtomicBool>) -> std::thread::JoinHandle<usize> {
     std::thread::spawn(move || {
         let mut peer = common::Peer::new("controller", 3);
-        let t = peer.joint_topic("/burrower", "joint_states");
+        let t = peer.joint_topic("/lab", "joint_states");
         let states = peer
             .node
             .create_subscription::<JointState>(&t, None)
             .unwrap();
-        let t = peer.joint_topic("/burrower", "joint_commands");
+        let t = peer.joint_topic("/lab", "joint_commands");
         let commands = peer.node.create_publisher::<JointState>(&t, None).unwrap();
         let mut answered = 0;
         while !stop.load(Ordering::Relaxed) {
@@ -61,7 +61,7 @@ fn the_same_controller_in_lockstep_gives_the_same_run() {
     let world = common::burrower_world(
         &dir,
         1.5,
-        "domain_id = 3\npublish_rate = 100.0\nmode = \"lockstep\"\ntimeout = 20.0",
+        "namespace = \"/lab\"\ndomain_id = 3\npublish_rate = 100.0\nmode = \"lockstep\"\ntimeout = 20.0",
     );
     let stop = Arc::new(AtomicBool::new(false));
     let answering = controller(stop.clone());
