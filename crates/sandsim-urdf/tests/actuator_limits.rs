@@ -3,14 +3,11 @@
 //! harder than its `limit effort` (the probe leg's slide: 0.5 m/s, 50 N); an
 //! effort command pushes with exactly that effort, a free joint exerts
 //! nothing, and a non-finite command never reaches rapier.
-use std::path::Path;
+mod common;
 
-use nalgebra::Isometry3;
 use rapier3d::prelude::*;
-use sandsim_law::Medium;
 use sandsim_rapier::GranularForces;
 use sandsim_urdf::actuators::{Actuators, Command, Gains};
-use sandsim_urdf::describe;
 
 struct Leg {
     world: PhysicsWorld,
@@ -22,26 +19,7 @@ struct Leg {
 /// The probe leg with its base fixed `height` up (the foot 0.1 m lower), its
 /// slide servo stiff.
 fn leg(height: f64) -> Leg {
-    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
-    let robot = describe(
-        &robots.join("probes/probe_leg.urdf"),
-        &["foot".to_string()],
-        std::slice::from_ref(&robots),
-        None,
-    )
-    .unwrap();
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::new(0.0, 0.0, -9.81);
-    world.integration_parameters.dt = 1e-3;
-    let mut sand = GranularForces::new(Medium::default());
-    let handles = robot
-        .insert(
-            &mut world,
-            &mut sand,
-            &Isometry3::translation(0.0, 0.0, height),
-            true,
-        )
-        .unwrap();
+    let (world, sand, robot, handles) = common::probe_leg(height);
     let gains = Gains {
         stiffness: 1e5,
         damping: 1e3,

@@ -1,37 +1,12 @@
 //! The probe leg inserted into a rapier world (fixed base, free prismatic
 //! joint) lets its foot fall into the sand, where it comes to rest carrying
 //! its weight: the granular force read back on the foot equals m g.
-use std::path::Path;
-
-use nalgebra::Isometry3;
-use rapier3d::prelude::*;
-use sandsim_law::Medium;
-use sandsim_rapier::GranularForces;
-use sandsim_urdf::describe;
+mod common;
 
 #[test]
 fn the_foot_comes_to_rest_carrying_its_weight() {
-    let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
-    let robot = describe(
-        &robots.join("probes/probe_leg.urdf"),
-        &["foot".to_string()],
-        std::slice::from_ref(&robots),
-        None,
-    )
-    .unwrap();
-    let mut world = PhysicsWorld::new();
-    world.gravity = Vector::new(0.0, 0.0, -9.81);
-    world.integration_parameters.dt = 1e-3;
-    let mut sand = GranularForces::new(Medium::default());
     // Base 15 cm up: the foot frame starts 5 cm above the surface.
-    let handles = robot
-        .insert(
-            &mut world,
-            &mut sand,
-            &Isometry3::translation(0.0, 0.0, 0.15),
-            true,
-        )
-        .unwrap();
+    let (mut world, mut sand, robot, handles) = common::probe_leg(0.15);
     assert_eq!(handles.feet.len(), 1);
     assert!(handles.joints.iter().all(|j| j.is_some()));
     let foot = handles.feet[0].body;

@@ -108,58 +108,8 @@ enum RawController {
     },
 }
 
-/// A controller of a scene robot, with joints by name.
-#[derive(Clone, Debug, PartialEq)]
-pub enum GaitSpec {
-    /// Hold the initial pose.
-    Hold,
-    /// RHex tripod gait (see [`Gait::Tripod`]; sweep in rad).
-    Tripod {
-        /// s
-        period: f64,
-        /// rad
-        stance_sweep: f64,
-        /// fraction of the period
-        duty: f64,
-        /// joint names
-        tripod_a: Vec<String>,
-        /// joint names
-        tripod_b: Vec<String>,
-        /// +1 or -1
-        direction: f64,
-    },
-    /// Quadruped trot (see [`Gait::Trot`]; angles in rad).
-    Trot {
-        /// s
-        period: f64,
-        /// rad
-        hip_amplitude: f64,
-        /// rad
-        knee_lift: f64,
-        /// (hip, knee) joint names
-        pair_a: Vec<(String, String)>,
-        /// (hip, knee) joint names
-        pair_b: Vec<(String, String)>,
-    },
-    /// Burrowing cycle (see [`Gait::Burrow`]).
-    Burrow {
-        /// joint name
-        ram: String,
-        /// m
-        stroke: f64,
-        /// s
-        period: f64,
-        /// fraction of the period
-        push: f64,
-    },
-    /// Joints at a constant velocity (rad/s or m/s).
-    Velocity {
-        /// joint names
-        joints: Vec<String>,
-        /// rad/s or m/s
-        velocity: f64,
-    },
-}
+/// A controller of a scene robot, with joints by URDF name.
+pub type GaitSpec = Gait<String>;
 
 /// A validated scene robot.
 #[derive(Clone, Debug)]
@@ -537,7 +487,7 @@ fn controller(
             }
             (
                 GaitSpec::Velocity {
-                    joints: joints(d, &names, &f("joints"), fail)?,
+                    drives: joints(d, &names, &f("joints"), fail)?,
                     velocity: number(fail, &f("velocity"), velocity, -1e4, 1e4)?,
                 },
                 start(s)?,
@@ -802,59 +752,7 @@ impl LiveRobot {
                 )
             })
         };
-        let gait = match &robot.gait {
-            GaitSpec::Hold => Gait::Hold,
-            GaitSpec::Tripod {
-                period,
-                stance_sweep,
-                duty,
-                tripod_a,
-                tripod_b,
-                direction,
-            } => Gait::Tripod {
-                period: *period,
-                stance_sweep: *stance_sweep,
-                duty: *duty,
-                tripod_a: tripod_a.iter().map(index).collect::<Result<_, _>>()?,
-                tripod_b: tripod_b.iter().map(index).collect::<Result<_, _>>()?,
-                direction: *direction,
-            },
-            GaitSpec::Trot {
-                period,
-                hip_amplitude,
-                knee_lift,
-                pair_a,
-                pair_b,
-            } => {
-                let pairs = |v: &Vec<(String, String)>| {
-                    v.iter()
-                        .map(|(h, k)| Ok((index(h)?, index(k)?)))
-                        .collect::<Result<Vec<_>, SceneError>>()
-                };
-                Gait::Trot {
-                    period: *period,
-                    hip_amplitude: *hip_amplitude,
-                    knee_lift: *knee_lift,
-                    pair_a: pairs(pair_a)?,
-                    pair_b: pairs(pair_b)?,
-                }
-            }
-            GaitSpec::Burrow {
-                ram,
-                stroke,
-                period,
-                push,
-            } => Gait::Burrow {
-                ram: index(ram)?,
-                stroke: *stroke,
-                period: *period,
-                push: *push,
-            },
-            GaitSpec::Velocity { joints, velocity } => Gait::Velocity {
-                drives: joints.iter().map(index).collect::<Result<_, _>>()?,
-                velocity: *velocity,
-            },
-        };
+        let gait = robot.gait.map(index)?;
         let mut controller = Controller::new(gait, &actuators, world);
         controller.start = robot.start;
         // The root link: the one that is no joint's child.

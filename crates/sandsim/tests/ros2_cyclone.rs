@@ -32,18 +32,7 @@ fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(500));
     let out = dir.join("out");
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .arg("run")
-        .arg(&world)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::sandsim_run(&world, &out, &[]);
     let heard = peer.wait_with_output().unwrap();
     assert!(heard.status.success());
     let heard: serde_json::Value = serde_json::from_slice(&heard.stdout).unwrap();

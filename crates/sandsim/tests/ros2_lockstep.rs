@@ -6,7 +6,6 @@
 //! network namespace.
 mod common;
 
-use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
@@ -68,18 +67,7 @@ fn the_same_controller_in_lockstep_gives_the_same_run() {
     let mut csvs = Vec::new();
     for run in ["a", "b"] {
         let out = dir.join(run);
-        let done = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-            .arg("run")
-            .arg(&world)
-            .arg("--out")
-            .arg(&out)
-            .output()
-            .unwrap();
-        assert!(
-            done.status.success(),
-            "{}",
-            String::from_utf8_lossy(&done.stderr)
-        );
+        common::sandsim_run(&world, &out, &[]);
         csvs.push(std::fs::read_to_string(out.join("robot_burrower.csv")).unwrap());
     }
     stop.store(true, Ordering::Relaxed);

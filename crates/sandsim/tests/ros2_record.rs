@@ -24,20 +24,7 @@ fn an_independent_reader_decodes_the_recording_to_the_run() {
     .unwrap();
     let mcap = dir.join("rec/run.mcap");
     let out = dir.join("out");
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .arg("run")
-        .arg(&world)
-        .arg("--out")
-        .arg(&out)
-        .arg("--record")
-        .arg(&mcap)
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    common::sandsim_run(&world, &out, &["--record".as_ref(), mcap.as_os_str()]);
     let read = Command::new(&python)
         .arg(common::repo().join("crates/sandsim/tests/ros2/read_mcap.py"))
         .arg(&mcap)

@@ -5,7 +5,6 @@
 //! its own network namespace.
 mod common;
 
-use std::process::Command;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Duration;
@@ -73,12 +72,7 @@ fn a_flood_of_bad_commands_and_a_vanishing_subscriber_do_no_harm() {
     let stop = Arc::new(AtomicBool::new(false));
     let flooding = peer(stop.clone());
     let out = dir.join("out");
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .args(["run", "--json", "--out"])
-        .arg(&out)
-        .arg(&world)
-        .output()
-        .unwrap();
+    let run = common::sandsim_run(&world, &out, &["--json".as_ref()]);
     stop.store(true, Ordering::Relaxed);
     let sent = flooding.join().unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);

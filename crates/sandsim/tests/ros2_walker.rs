@@ -40,17 +40,7 @@ fn the_example_controller_walks_the_hexapod_through_the_topics() {
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .args(["run", "--json", "--out"])
-        .arg(dir.join("out"))
-        .arg(&world_file)
-        .output()
-        .unwrap();
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    let run = common::sandsim_run(&world_file, &dir.join("out"), &["--json".as_ref()]);
     let walked = controller.wait_with_output().unwrap();
     assert!(walked.status.success());
     let seen: serde_json::Value = serde_json::from_slice(&walked.stdout).unwrap();

@@ -135,3 +135,23 @@ impl Peer {
             .unwrap()
     }
 }
+
+/// `sandsim run WORLD --out OUT` plus `extra` arguments, which must succeed;
+/// its output (stdout holds the JSON summary with `--json`).
+pub fn sandsim_run(world: &Path, out: &Path, extra: &[&std::ffi::OsStr]) -> std::process::Output {
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(world)
+        .arg("--out")
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "sandsim run {}: {}",
+        world.display(),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    run
+}
