@@ -78,6 +78,34 @@ pub(crate) struct Hot {
     /// Bounding sphere `[x, y, z, r]` (m) of each run of [`GROUP`] consecutive
     /// facets: a run wholly above the surface is skipped by the kernel.
     pub groups: Vec<[f64; 4]>,
+    /// The lane loop's copy of the data above, [`PACK`] facets per pack
+    /// (the last one padded with inert facets: zero area, normal and radius).
+    pub packs: Vec<Pack>,
+}
+
+/// Facets per [`Pack`]: one AVX-512 register, two AVX2 ones.
+pub(crate) const PACK: usize = 8;
+
+/// What the lane loop reads of [`PACK`] consecutive facets, in one
+/// contiguous block (one memory stream, fixed-size arrays: no bounds checks,
+/// nothing the compiler cannot keep in registers).
+#[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(64))]
+pub(crate) struct Pack {
+    /// Centroid x, y, z, m.
+    pub c: [[f64; PACK]; 3],
+    /// Outward unit normal.
+    pub n: [[f64; PACK]; 3],
+    /// c x n, m.
+    pub m: [[f64; PACK]; 3],
+    /// Area, m^2.
+    pub area: [f64; PACK],
+    /// Largest distance from the centroid to a vertex, m.
+    pub radius: [f64; PACK],
+    /// Q_k (see [`Hot::q`]), m^4.
+    pub q: [[f64; PACK]; 9],
+    /// 1 for a facet, 0 for padding.
+    pub valid: [f64; PACK],
 }
 
 /// Facets per bounding group (a multiple of every lane width).
@@ -203,6 +231,31 @@ impl FacetMesh {
                     })
                     .fold(0.0, f64::max);
                 [c.x, c.y, c.z, r]
+            })
+            .collect();
+        hot.packs = (0..hot.area.len())
+            .step_by(PACK)
+            .map(|start| {
+                let mut p = Pack::default();
+                for j in 0..PACK.min(hot.area.len() - start) {
+                    let i = start + j;
+                    p.c[0][j] = hot.cx[i];
+                    p.c[1][j] = hot.cy[i];
+                    p.c[2][j] = hot.cz[i];
+                    p.n[0][j] = hot.nx[i];
+                    p.n[1][j] = hot.ny[i];
+                    p.n[2][j] = hot.nz[i];
+                    p.m[0][j] = hot.mx[i];
+                    p.m[1][j] = hot.my[i];
+                    p.m[2][j] = hot.mz[i];
+                    p.area[j] = hot.area[i];
+                    p.radius[j] = hot.radius[i];
+                    for k in 0..9 {
+                        p.q[k][j] = hot.q[k][i];
+                    }
+                    p.valid[j] = 1.0;
+                }
+                p
             })
             .collect();
         let mut aabb_min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);

@@ -9,11 +9,12 @@
 //! `(J u) x n = sum_k u_k Q_k` with `Q_k = (J e_k) x n` precomputed, so the
 //! kernel forms `(J u) x n` with nine multiply-adds per facet.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
-use crate::facets::{FacetMesh, Hot, GROUP};
+use crate::facets::{FacetMesh, Hot, GROUP, PACK};
 
 /// The compiled variants of the lane loop.
 #[doc(hidden)]
@@ -61,42 +62,57 @@ pub(crate) struct LaneFrame {
     pub thr: f64,
 }
 
-/// Runs the lane loop; calls `slow(i)` for every facet that needs clipping or
-/// an exact vertex test (straddling the surface, or partly leading).
+/// Runs the lane loop over the facet groups `groups` (of [`GROUP`] facets);
+/// calls `slow(i)` for every facet that needs clipping or an exact vertex
+/// test (straddling the surface, or partly leading).
 pub(crate) fn normal_law_lanes(
     facets: &FacetMesh,
     f: &LaneFrame,
+    groups: Range<usize>,
     slow: &mut dyn FnMut(usize),
 ) -> LaneSums {
+    let chosen = KERNEL_OVERRIDE.load(Ordering::Relaxed);
     #[cfg(target_arch = "x86_64")]
     {
-        if std::arch::is_x86_feature_detected!("avx512f")
+        let avx2 = std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma");
+        if chosen == Kernel::Auto as u8
+            && avx2
+            && std::arch::is_x86_feature_detected!("avx512f")
             && std::arch::is_x86_feature_detected!("avx512vl")
-            && std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma")
         {
             // SAFETY: the CPU supports the features the function is compiled for.
-            return unsafe { lanes_avx512(facets, f, slow) };
+            return unsafe { lanes_avx512(facets, f, groups, slow) };
         }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
+        if chosen != Kernel::Baseline as u8 && avx2 {
             // SAFETY: as above.
-            return unsafe { lanes_avx2(facets, f, slow) };
+            return unsafe { lanes_avx2(facets, f, groups, slow) };
         }
     }
-    lanes::<4, false>(facets, f, slow)
+    let _ = chosen;
+    lanes::<false>(facets, f, groups, slow)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-unsafe fn lanes_avx512(facets: &FacetMesh, f: &LaneFrame, slow: &mut dyn FnMut(usize)) -> LaneSums {
-    lanes::<8, true>(facets, f, slow)
+unsafe fn lanes_avx512(
+    facets: &FacetMesh,
+    f: &LaneFrame,
+    groups: Range<usize>,
+    slow: &mut dyn FnMut(usize),
+) -> LaneSums {
+    lanes::<true>(facets, f, groups, slow)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn lanes_avx2(facets: &FacetMesh, f: &LaneFrame, slow: &mut dyn FnMut(usize)) -> LaneSums {
-    lanes::<4, true>(facets, f, slow)
+unsafe fn lanes_avx2(
+    facets: &FacetMesh,
+    f: &LaneFrame,
+    groups: Range<usize>,
+    slow: &mut dyn FnMut(usize),
+) -> LaneSums {
+    lanes::<true>(facets, f, groups, slow)
 }
 
 /// Multiply-add, fused where the CPU has FMA (one rounding), plain otherwise
@@ -110,55 +126,51 @@ fn madd<const FUSED: bool>(a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
-/// Chunks of L facets per block: slow facets are handled between blocks, so
-/// that the block loop makes no call and keeps its sums in registers.
-const BLOCK: usize = 32;
+/// Packs per bounding group.
+const PACKS_PER_GROUP: usize = GROUP / PACK;
 
 #[inline(always)]
-fn lanes<const L: usize, const FUSED: bool>(
+fn lanes<const FUSED: bool>(
     facets: &FacetMesh,
     f: &LaneFrame,
+    groups: Range<usize>,
     slow: &mut dyn FnMut(usize),
 ) -> LaneSums {
     let h = &facets.hot;
-    let n = h.area.len();
     let [ux, uy, uz] = f.u;
     let [vx, vy, vz] = f.v;
     let [wx, wy, wz] = f.w;
     let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
     let mut total = [0.0f64; 8];
-    let chunks = n / L;
-    let mut block = 0;
-    while block < chunks {
-        let end = (block + BLOCK).min(chunks);
-        // Per-facet "needs the slow path" flags of this block, and per-chunk summaries.
-        let mut lane_flags = [[false; L]; BLOCK];
-        let mut flags = [false; BLOCK];
-        let mut fx = [0.0; L];
-        let mut fy = [0.0; L];
-        let mut fz = [0.0; L];
-        let mut tx = [0.0; L];
-        let mut ty = [0.0; L];
-        let mut tz = [0.0; L];
-        let mut fast = [0.0; L];
-        let mut sub = [0.0; L];
-        for ch in block..end {
-            let base = ch * L;
-            let mut lane_slow = [false; L];
-            // A group of facets wholly above the surface adds exactly nothing.
-            let [gx, gy, gz, gr] = h.groups[base / GROUP];
-            if h0 - madd::<FUSED>(ux, gx, madd::<FUSED>(uy, gy, uz * gz)) + gr < 0.0 {
-                lane_flags[ch - block] = lane_slow;
-                continue;
-            }
-            // Slices of exactly L elements let the compiler drop bounds checks.
-            let s = base..base + L;
-            let (cx, cy, cz) = (&h.cx[s.clone()], &h.cy[s.clone()], &h.cz[s.clone()]);
-            let (nx, ny, nz) = (&h.nx[s.clone()], &h.ny[s.clone()], &h.nz[s.clone()]);
-            let (mx, my, mz) = (&h.mx[s.clone()], &h.my[s.clone()], &h.mz[s.clone()]);
-            let (area, rad) = (&h.area[s.clone()], &h.radius[s.clone()]);
-            let q: [&[f64]; 9] = std::array::from_fn(|k| &h.q[k][s.clone()]);
-            for j in 0..L {
+    let first = groups.start;
+    let packs = &h.packs[(groups.start * PACKS_PER_GROUP).min(h.packs.len())
+        ..(groups.end * PACKS_PER_GROUP).min(h.packs.len())];
+    for (g, group) in packs.chunks(PACKS_PER_GROUP).enumerate() {
+        let g = first + g;
+        // A group of facets wholly above the surface adds exactly nothing.
+        let [gx, gy, gz, gr] = h.groups[g];
+        if h0 - madd::<FUSED>(ux, gx, madd::<FUSED>(uy, gy, uz * gz)) + gr < 0.0 {
+            continue;
+        }
+        // Per-lane sums of this group (the compiler keeps them in registers),
+        // and the lanes that need the slow path.
+        let mut fx = [0.0; PACK];
+        let mut fy = [0.0; PACK];
+        let mut fz = [0.0; PACK];
+        let mut tx = [0.0; PACK];
+        let mut ty = [0.0; PACK];
+        let mut tz = [0.0; PACK];
+        let mut fast = [0.0; PACK];
+        let mut sub = [0.0; PACK];
+        // Bit j of slow_bits[k]: facet j of pack k needs the slow path.
+        let mut slow_bits = [0u8; PACKS_PER_GROUP];
+        for (p, bits) in group.iter().zip(slow_bits.iter_mut()) {
+            let mut ls = [false; PACK];
+            let (cx, cy, cz) = (&p.c[0], &p.c[1], &p.c[2]);
+            let (nx, ny, nz) = (&p.n[0], &p.n[1], &p.n[2]);
+            let (mx, my, mz) = (&p.m[0], &p.m[1], &p.m[2]);
+            let (area, rad, valid, q) = (&p.area, &p.radius, &p.valid, &p.q);
+            for j in 0..PACK {
                 let zc = h0 - madd::<FUSED>(ux, cx[j], madd::<FUSED>(uy, cy[j], uz * cz[j]));
                 let r = rad[j];
                 let sc = madd::<FUSED>(
@@ -180,7 +192,7 @@ fn lanes<const L: usize, const FUSED: bool>(
                 let lead = sc - spread > thr;
                 let trail = sc + spread <= thr;
                 let is_fast = full & lead;
-                lane_slow[j] = !(emerged | (full & (lead | trail)));
+                ls[j] = !(emerged | (full & (lead | trail)));
                 let one = if is_fast { 1.0 } else { 0.0 };
                 // The state was checked finite, so 0 * (finite) is an exact 0.
                 let wgt = one * area[j] * zc;
@@ -200,10 +212,12 @@ fn lanes<const L: usize, const FUSED: bool>(
                 ty[j] = madd::<FUSED>(wgt, my[j], ty[j] - cyn);
                 tz[j] = madd::<FUSED>(wgt, mz[j], tz[j] - czn);
                 fast[j] += one;
-                sub[j] += if full { 1.0 } else { 0.0 };
+                sub[j] += if full { valid[j] } else { 0.0 };
             }
-            flags[ch - block] = lane_slow.iter().any(|&x| x);
-            lane_flags[ch - block] = lane_slow;
+            *bits = ls
+                .iter()
+                .enumerate()
+                .fold(0u8, |b, (j, &s)| b | (u8::from(s) << j));
         }
         for (t, a) in total
             .iter_mut()
@@ -211,41 +225,13 @@ fn lanes<const L: usize, const FUSED: bool>(
         {
             *t += a.iter().sum::<f64>();
         }
-        for (ch, (&flag, lanes)) in (block..end).zip(flags.iter().zip(lane_flags.iter())) {
-            if flag {
-                for (j, &s) in lanes.iter().enumerate() {
-                    if s {
-                        recheck(h, f, ch * L + j, &mut total, slow);
-                    }
-                }
+        for (k, &bits) in slow_bits.iter().enumerate() {
+            let mut bits = bits;
+            while bits != 0 {
+                let j = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                recheck(h, f, (g * PACKS_PER_GROUP + k) * PACK + j, &mut total, slow);
             }
-        }
-        block = end;
-    }
-    // The last n % L facets, one at a time.
-    for i in chunks * L..n {
-        let zc = h0 - (ux * h.cx[i] + uy * h.cy[i] + uz * h.cz[i]);
-        let r = h.radius[i];
-        let sc =
-            h.nx[i] * vx + h.ny[i] * vy + h.nz[i] * vz + h.mx[i] * wx + h.my[i] * wy + h.mz[i] * wz;
-        let full = zc - r >= 0.0;
-        if full && sc - wn * r > thr {
-            let wgt = h.area[i] * zc;
-            let corr: [f64; 3] =
-                std::array::from_fn(|c| ux * h.q[c][i] + uy * h.q[3 + c][i] + uz * h.q[6 + c][i]);
-            total[0] += wgt * h.nx[i];
-            total[1] += wgt * h.ny[i];
-            total[2] += wgt * h.nz[i];
-            total[3] += wgt * h.mx[i] - corr[0];
-            total[4] += wgt * h.my[i] - corr[1];
-            total[5] += wgt * h.mz[i] - corr[2];
-            total[6] += 1.0;
-        }
-        if full {
-            total[7] += 1.0;
-        }
-        if needs_slow(h, f, i) {
-            recheck(h, f, i, &mut total, slow);
         }
     }
     LaneSums {
@@ -308,22 +294,4 @@ fn recheck(h: &Hot, f: &LaneFrame, i: usize, total: &mut [f64; 8], slow: &mut dy
         total[5] += wgt * h.mz[i] - corr[2];
         total[6] += 1.0;
     }
-}
-
-#[inline(always)]
-fn needs_slow(h: &Hot, f: &LaneFrame, i: usize) -> bool {
-    let zc = f.h0 - (f.u[0] * h.cx[i] + f.u[1] * h.cy[i] + f.u[2] * h.cz[i]);
-    let r = h.radius[i];
-    let sc = h.nx[i] * f.v[0]
-        + h.ny[i] * f.v[1]
-        + h.nz[i] * f.v[2]
-        + h.mx[i] * f.w[0]
-        + h.my[i] * f.w[1]
-        + h.mz[i] * f.w[2];
-    let spread = f.w_norm * r;
-    let full = zc - r >= 0.0;
-    let emerged = zc + r <= 0.0;
-    let lead = sc - spread > f.thr;
-    let trail = sc + spread <= f.thr;
-    !(emerged | (full & (lead | trail)))
 }

@@ -31,6 +31,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod accuracy;
 pub mod analytic;
 mod facets;
 pub mod impact;
@@ -46,5 +47,6 @@ pub use facets::FacetMesh;
 pub use medium::{Effect, Effects, Law, Medium, MediumError, MediumParams};
 pub use mesh::{MeshError, MeshReport, TriMesh};
 pub use wrench::{
-    evaluate, try_evaluate, BodyState, EvalStats, Evaluation, StateError, Wrench, NEUTRAL_TOLERANCE,
+    evaluate, set_parallel, try_evaluate, BodyState, EvalStats, Evaluation, StateError, Wrench,
+    NEUTRAL_TOLERANCE, PARALLEL_MIN_FACETS,
 };

@@ -34,7 +34,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::facets::FacetMesh;
+use crate::facets::{FacetMesh, GROUP};
 use crate::kernel::{normal_law_lanes, LaneFrame};
 use crate::medium::{Effect, Law, Medium};
 
@@ -380,13 +380,53 @@ pub fn try_evaluate(
     Ok(Evaluation { wrench, stats })
 }
 
+/// Facet groups per chunk of the normal law: the chunks' sums are added in
+/// order, serial or parallel, so the result never depends on threads.
+const CHUNK_GROUPS: usize = 64;
+
+/// Meshes from this many facets are split over rayon's threads (with the
+/// `parallel` feature, unless [`set_parallel`]`(false)`).
+pub const PARALLEL_MIN_FACETS: usize = 4 * CHUNK_GROUPS * GROUP;
+
+static PARALLEL: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+
+/// Turns the `parallel` feature's thread pool on or off for the whole
+/// process (on by default; results are the same either way, to the bit).
+/// Without the feature it does nothing.
+pub fn set_parallel(on: bool) {
+    PARALLEL.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+type Partial = (Vector3<f64>, Vector3<f64>, usize, usize, usize);
+
 /// The normal law through the lane kernel. Returns (force, torque about the
 /// origin, facets used, facets clipped, facets submerged), body frame.
-fn normal_law(
+fn normal_law(facets: &FacetMesh, frame: &Frame, k: f64) -> Partial {
+    let groups = facets.hot.groups.len();
+    let chunk = |c: usize| {
+        let start = c * CHUNK_GROUPS;
+        normal_law_groups(facets, frame, k, start..(start + CHUNK_GROUPS).min(groups))
+    };
+    let chunks = groups.div_ceil(CHUNK_GROUPS);
+    let add = |a: Partial, p: Partial| (a.0 + p.0, a.1 + p.1, a.2 + p.2, a.3 + p.3, a.4 + p.4);
+    let zero = (Vector3::zeros(), Vector3::zeros(), 0, 0, 0);
+    #[cfg(feature = "parallel")]
+    if facets.len() >= PARALLEL_MIN_FACETS && PARALLEL.load(std::sync::atomic::Ordering::Relaxed) {
+        use rayon::prelude::*;
+        // Collected in order and added in order: the serial sum, to the bit.
+        let parts: Vec<Partial> = (0..chunks).into_par_iter().map(chunk).collect();
+        return parts.into_iter().fold(zero, add);
+    }
+    (0..chunks).map(chunk).fold(zero, add)
+}
+
+/// [`normal_law`] on the facet groups `groups`.
+fn normal_law_groups(
     facets: &FacetMesh,
     frame: &Frame,
     k: f64,
-) -> (Vector3<f64>, Vector3<f64>, usize, usize, usize) {
+    groups: std::ops::Range<usize>,
+) -> Partial {
     let mut force = Vector3::zeros();
     let mut torque = Vector3::zeros();
     let mut clipped = 0;
@@ -440,7 +480,7 @@ fn normal_law(
             clipped += 1;
         }
     };
-    let sums = normal_law_lanes(facets, &lane_frame, &mut slow);
+    let sums = normal_law_lanes(facets, &lane_frame, groups, &mut slow);
     force -= sums.force * k;
     torque -= sums.moment * k;
     (
