@@ -11,17 +11,23 @@
 //! runs' times over the difference of their steps, so that building the
 //! world (convex hulls, facet meshes) is not counted. The whole of `sandsim
 //! run`'s stepping is timed (granular forces, controller, rapier, recording).
-//! The figures are medians over the rounds.
+//! The figures are medians over the rounds. Both worlds are also run at one
+//! rapier substep (scene `substeps = 1`, rapier's default being 4), as
+//! ratios to the 4-substep walking rate of the same round.
 use std::time::Instant;
 
 use sandsim::run::simulate;
 use sandsim::scene;
 
-fn world(in_air: bool, seconds: f64) -> scene::Scene {
+fn world(in_air: bool, seconds: f64, substeps: usize) -> scene::Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
     let mut text = std::fs::read_to_string(&path).unwrap();
     text = text.replace("duration = 5.0 ", &format!("duration = {seconds} "));
     text = text.replace("start = 0.5 ", "start = 0.0 ");
+    text = text.replace(
+        "timestep = 0.001 ",
+        &format!("substeps = {substeps}\ntimestep = 0.001 "),
+    );
     if in_air {
         text = text.replace("position = [0.0, 0.0, 0.16]", "position = [0.0, 0.0, 5.0]");
         text = text.replace(
@@ -41,8 +47,10 @@ fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` runs it once, quickly.
     let quick = !std::env::args().any(|a| a == "--bench");
     let rounds = if quick { 1 } else { 7 };
-    let walk = [world(false, 1.0), world(false, 3.0)];
-    let air = [world(true, 1.0), world(true, 3.0)];
+    let walk = [world(false, 1.0, 4), world(false, 3.0, 4)];
+    let air = [world(true, 1.0, 4), world(true, 3.0, 4)];
+    let walk1 = [world(false, 1.0, 1), world(false, 3.0, 1)];
+    let air1 = [world(true, 1.0, 1), world(true, 3.0, 1)];
     let facets: usize = walk[0].robots[0]
         .description
         .feet
@@ -64,13 +72,18 @@ fn main() {
     let mut walking = Vec::new();
     let mut in_air = Vec::new();
     let mut ratios = Vec::new();
+    let mut walking1 = Vec::new();
+    let mut in_air1 = Vec::new();
     for _ in 0..rounds {
         let (w, a) = (rate(&walk), rate(&air));
         walking.push(w);
         in_air.push(a);
         ratios.push(a / w);
+        walking1.push(rate(&walk1) / w);
+        in_air1.push(rate(&air1) / w);
     }
     let (sw, sa) = (median(walking), median(in_air));
+    let (r1, ra1) = (median(walking1), median(in_air1));
     let dt = walk[0].simulation.timestep;
     println!(
         "hexapod, {facets} foot facets ({} per leg), dt {dt} s, one core:",
@@ -87,5 +100,11 @@ fn main() {
     println!(
         "  walking / in the air: {:.2} (median over {rounds} interleaved rounds)",
         median(ratios)
+    );
+    println!(
+        "  at 1 substep (scene `substeps = 1`): walking {:.0} steps/s ({r1:.2}x the 4-substep rate, {:.1}x real time), in the air {:.0} steps/s ({ra1:.2}x)",
+        r1 * sw,
+        r1 * sw * dt,
+        ra1 * sw
     );
 }

@@ -9,7 +9,7 @@ use sandsim_law::{try_evaluate, BodyState};
 use serde_json::json;
 
 use crate::scene::{self, SceneError};
-use crate::{figure, run, validate};
+use crate::{bench, figure, run, validate};
 
 /// Granular ground for robot simulation: the resistive force of Brzinski,
 /// Mayor & Durian (PRL 2013) on triangulated bodies. SI units, z up.
@@ -63,6 +63,28 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// What accuracy costs in time: force error against facets and time per
+    /// evaluation, final-depth error against time step, the cost of each
+    /// effect and of bodies away from the sand, kernel throughput against a
+    /// NumPy implementation of the same law; tables, bench.json and log-log
+    /// plots (pareto.svg, dynamics.svg).
+    Bench {
+        /// Folder for bench.json, accuracy_and_cost.md and the plots.
+        #[arg(long, default_value = "out/bench")]
+        out: PathBuf,
+        /// Print the JSON instead of the tables.
+        #[arg(long)]
+        json: bool,
+        /// A short run with fewer resolutions and time steps (for tests).
+        #[arg(long)]
+        quick: bool,
+        /// Python with NumPy for the reference implementation (default: python3).
+        #[arg(long, value_name = "PATH")]
+        python: Option<PathBuf>,
+        /// Also replace the marked "Accuracy and cost" section of this README.
+        #[arg(long, value_name = "README.md")]
+        readme: Option<PathBuf>,
+    },
     /// The paper's fifteen intruders against the closed forms; exits 1 on any miss.
     Validate {
         /// Folder for the plots and validate.json.
@@ -106,6 +128,25 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
     match cli.command {
         Some(Command::Force { world, json }) => force(&world, json).map(|()| true),
         Some(Command::Validate { out, json }) => run_validate(&out, json),
+        Some(Command::Bench {
+            out,
+            json,
+            quick,
+            python,
+            readme,
+        }) => {
+            let report = bench::run(&out, &bench::Options { quick, python })?;
+            if let Some(readme) = &readme {
+                bench::update_readme(readme, &report.markdown)?;
+            }
+            print_report(
+                json.then_some(&report.json),
+                &report.text,
+                &format!("written to {}/", out.display()),
+                &report.written,
+            )?;
+            Ok(true)
+        }
         Some(Command::Figure { number, out, json }) => {
             let report = if number == 3 {
                 figure::impact(&out, &figure::FIGURE3_AIRFLOWS)?

@@ -69,6 +69,8 @@ pub struct BodyRun {
     pub name: String,
     /// Facets of its granular mesh.
     pub facets: usize,
+    /// The force tolerance its resolution was chosen for, if any.
+    pub tolerance: Option<crate::scene::ToleranceChoice>,
     /// Whether it was kinematic.
     pub kinematic: bool,
     /// Samples (at most [`MAX_SAMPLES`]).
@@ -122,6 +124,9 @@ impl RunResult {
                     "name": b.name,
                     "motion": if b.kinematic { "kinematic" } else { "dynamic" },
                     "facets": b.facets,
+                    "tolerance": b.tolerance.map(|t| json!({
+                        "requested": t.requested, "worst_error": t.worst_error, "facets": t.facets,
+                    })),
                     "final_position": v3(&b.final_position),
                     "final_velocity": v3(&b.final_velocity),
                     "final_depth": b.final_depth,
@@ -565,6 +570,7 @@ fn build(scene: &Scene) -> Result<Built, Failure> {
     let mut world = PhysicsWorld::new();
     world.gravity = vector_to_rapier(&scene.simulation.gravity);
     world.integration_parameters.dt = scene.simulation.timestep as f32;
+    world.integration_parameters.num_solver_iterations = scene.simulation.substeps;
     if let Some(floor) = scene.floor {
         // A slab 2 m thick and 2 km wide whose top is the floor.
         let bed = world
@@ -717,6 +723,7 @@ fn insert(
         run: BodyRun {
             name: body.name.clone(),
             facets: facets.len(),
+            tolerance: body.tolerance,
             kinematic,
             samples: Vec::new(),
             final_position: Vector3::zeros(),
@@ -1057,6 +1064,12 @@ pub fn summary_text(result: &RunResult, world: &str) -> String {
             "  {}: final depth {:.6} m{exact}, max depth {:.6} m, {rest}, max force {:.4} N\n",
             b.name, b.final_depth, b.max_depth, b.max_force
         ));
+        if let Some(t) = b.tolerance {
+            text.push_str(&format!(
+                "    force tolerance {:e}: {} facets (largest checked error {:.2e})\n",
+                t.requested, b.facets, t.worst_error
+            ));
+        }
     }
     for r in &result.robots {
         let cot = r

@@ -8,6 +8,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use sandsim_law::accuracy::{resolution_for, ExactShape};
 use sandsim_law::{Effect, Effects, FacetMesh, Law, Medium, MediumParams, TriMesh};
 use serde::Deserialize;
 
@@ -73,6 +74,8 @@ struct RawSimulation {
     timestep: Option<f64>,
     duration: Option<f64>,
     gravity: Option<Vec<f64>>,
+    tolerance: Option<f64>,
+    substeps: Option<i64>,
 }
 
 #[derive(Deserialize)]
@@ -108,6 +111,7 @@ struct RawBody {
     angular_velocity: Option<Vec<f64>>,
     motion: Option<String>,
     resolution: Option<f64>,
+    tolerance: Option<f64>,
 }
 
 /// Time stepping of a scene.
@@ -119,7 +123,16 @@ pub struct Simulation {
     pub duration: f64,
     /// Gravity, m/s^2, world frame (along -z).
     pub gravity: Vector3<f64>,
+    /// Relative force tolerance for the generated bodies that set neither
+    /// `resolution` nor `tolerance` (see [`Body::tolerance`]).
+    pub tolerance: Option<f64>,
+    /// Rapier's substeps per time step (its `num_solver_iterations`), 1 to
+    /// [`SUBSTEPS_MAX`]; 4 (rapier's default) unless the scene says.
+    pub substeps: usize,
 }
+
+/// Most substeps per time step a scene may ask for.
+pub const SUBSTEPS_MAX: i64 = 64;
 
 /// How a body moves.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -165,8 +178,9 @@ pub enum Shape {
 }
 
 impl Shape {
-    /// Characteristic size (m) for the default resolution.
-    fn size(&self) -> Option<f64> {
+    /// Characteristic size (m) for the default resolution: the radius (a
+    /// cone's base radius), a box's longest edge; `None` for a mesh.
+    pub fn size(&self) -> Option<f64> {
         match self {
             Shape::Sphere { radius }
             | Shape::Cylinder { radius, .. }
@@ -198,7 +212,24 @@ pub struct Body {
     pub resolution: Option<f64>,
     /// Whether `resolution` came from the default rule.
     pub default_resolution: bool,
+    /// The force tolerance `resolution` was chosen for, if the body (or the
+    /// world's `simulation.tolerance`) asked for one instead of a resolution.
+    pub tolerance: Option<ToleranceChoice>,
     index: usize,
+}
+
+/// A resolution chosen for a force tolerance by
+/// [`sandsim_law::accuracy::resolution_for`]: the coarsest facet edge of its
+/// ladder whose largest relative force error over its check states (depths,
+/// tilts, oblique motion) is within the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ToleranceChoice {
+    /// The relative force tolerance asked for.
+    pub requested: f64,
+    /// Facets of the chosen mesh.
+    pub facets: usize,
+    /// The largest error measured over the check states.
+    pub worst_error: f64,
 }
 
 impl Body {
@@ -439,7 +470,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
     let mut names = HashSet::new();
     let mut bodies = Vec::with_capacity(raw.bodies.len());
     for (index, b) in raw.bodies.into_iter().enumerate() {
-        let body = body(b, index, dir, &fail)?;
+        let body = body(b, index, dir, simulation.tolerance, &fail)?;
         if !names.insert(body.name.clone()) {
             return Err(fail(
                 format!("bodies[{index}].name"),
@@ -575,11 +606,25 @@ fn bounded3(
     Ok(v)
 }
 
+/// A relative force tolerance: a number in (0, 1).
+fn tolerance_value(fail: Fail, field: &str, t: f64) -> Result<f64, SceneError> {
+    if t > 0.0 && t < 1.0 {
+        Ok(t)
+    } else {
+        Err(fail(
+            field.into(),
+            format!("a relative force tolerance must be in (0, 1), got {t}"),
+        ))
+    }
+}
+
 fn simulation(raw: Option<RawSimulation>, fail: Fail) -> Result<Simulation, SceneError> {
     let raw = raw.unwrap_or(RawSimulation {
         timestep: None,
         duration: None,
         gravity: None,
+        tolerance: None,
+        substeps: None,
     });
     let timestep = positive(fail, "simulation.timestep", raw.timestep.unwrap_or(0.001))?;
     if !(TIMESTEP_MIN..=TIMESTEP_MAX).contains(&timestep) {
@@ -614,10 +659,26 @@ fn simulation(raw: Option<RawSimulation>, fail: Fail) -> Result<Simulation, Scen
             ),
         ));
     }
+    let tolerance = raw
+        .tolerance
+        .map(|t| tolerance_value(fail, "simulation.tolerance", t))
+        .transpose()?;
+    let substeps = match raw.substeps {
+        None => 4,
+        Some(n) if (1..=SUBSTEPS_MAX).contains(&n) => n as usize,
+        Some(n) => {
+            return Err(fail(
+                "simulation.substeps".into(),
+                format!("must be a whole number from 1 to {SUBSTEPS_MAX}, got {n}"),
+            ))
+        }
+    };
     Ok(Simulation {
         timestep,
         duration,
         gravity,
+        tolerance,
+        substeps,
     })
 }
 
@@ -754,7 +815,13 @@ fn medium(raw: Option<RawMedium>, g: f64, fail: Fail) -> Result<(Medium, Option<
     Ok((medium, floor))
 }
 
-fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneError> {
+fn body(
+    b: RawBody,
+    index: usize,
+    dir: &Path,
+    world_tolerance: Option<f64>,
+    fail: Fail,
+) -> Result<Body, SceneError> {
     let at = |name: &str| format!("bodies[{index}].{name}");
     if b.name.trim().is_empty() {
         return Err(fail(at("name"), "must not be empty".into()));
@@ -911,15 +978,40 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
             ))
         }
     };
-    let (resolution, default_resolution) = match (&shape, b.resolution) {
-        (Shape::Mesh { .. }, Some(_)) => {
+    if b.resolution.is_some() && b.tolerance.is_some() {
+        return Err(fail(
+            at("tolerance"),
+            "give a resolution or a tolerance, not both".into(),
+        ));
+    }
+    if let (Shape::Mesh { .. }, Some(_)) = (&shape, b.tolerance) {
+        return Err(fail(
+            at("tolerance"),
+            "a mesh is used as written (its facets are the shape); tolerance applies to generated shapes".into(),
+        ));
+    }
+    let requested = match b.tolerance {
+        Some(t) => Some(tolerance_value(fail, &at("tolerance"), t)?),
+        None if b.resolution.is_none() => world_tolerance,
+        None => None,
+    };
+    let exact = match shape {
+        Shape::Sphere { radius } => Some(ExactShape::Sphere { radius }),
+        Shape::Cylinder { radius, height } => Some(ExactShape::Cylinder { radius, height }),
+        Shape::Cone { radius, height } => Some(ExactShape::Cone { radius, height }),
+        Shape::Box { size } => Some(ExactShape::Cuboid { size }),
+        Shape::Mesh { .. } => None,
+    };
+    let mut tolerance = None;
+    let (resolution, default_resolution) = match (&shape, b.resolution, requested.zip(exact)) {
+        (Shape::Mesh { .. }, Some(_), _) => {
             return Err(fail(
                 at("resolution"),
                 "a mesh is used as written; resolution applies to generated shapes".into(),
             ))
         }
-        (Shape::Mesh { .. }, None) => (None, false),
-        (_, Some(r)) => (
+        (Shape::Mesh { .. }, None, _) => (None, false),
+        (_, Some(r), _) => (
             Some(length(fail, &at("resolution"), r).or_else(|e| {
                 // Finer than LENGTH_MIN is allowed; the mesh generator bounds the facet count.
                 if r > 0.0 && r.is_finite() && r < LENGTH_MIN {
@@ -930,9 +1022,23 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
             })?),
             false,
         ),
+        (_, None, Some((t, exact))) => {
+            let field = if b.tolerance.is_some() {
+                at("tolerance")
+            } else {
+                "simulation.tolerance".into()
+            };
+            let choice = resolution_for(&exact, t).map_err(|e| fail(field, e.to_string()))?;
+            tolerance = Some(ToleranceChoice {
+                requested: t,
+                facets: choice.facets,
+                worst_error: choice.worst_error,
+            });
+            (Some(choice.edge_length), false)
+        }
         // Flat faces are integrated exactly: a box needs no subdivision.
-        (Shape::Box { size }, None) => (Some(size.max()), true),
-        (s, None) => (s.size().map(|size| size * DEFAULT_EDGE_FRACTION), true),
+        (Shape::Box { size }, None, None) => (Some(size.max()), true),
+        (s, None, None) => (s.size().map(|size| size * DEFAULT_EDGE_FRACTION), true),
     };
     let world_from_body = Isometry3::from_parts(
         Translation3::from(position),
@@ -952,6 +1058,7 @@ fn body(b: RawBody, index: usize, dir: &Path, fail: Fail) -> Result<Body, SceneE
         motion,
         resolution,
         default_resolution,
+        tolerance,
         index,
     })
 }

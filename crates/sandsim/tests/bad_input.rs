@@ -712,3 +712,33 @@ fn ros2_namespace_invalid() {
         "ros2.namespace",
     );
 }
+
+#[test]
+fn tolerance_out_of_range() {
+    let scene = "[[bodies]]\nname = \"s\"\nshape = \"sphere\"\nradius = 0.02\ntolerance = 0.0\n";
+    let line = rejects("tolerance_zero", scene, &[], "bodies[0].tolerance");
+    assert!(line.contains("must be in (0, 1)"), "{line}");
+    let scene = "[simulation]\ntolerance = 2.0\n";
+    rejects("tolerance_world", scene, &[], "simulation.tolerance");
+}
+
+#[test]
+fn tolerance_and_resolution_together() {
+    let scene = "[[bodies]]\nname = \"s\"\nshape = \"sphere\"\nradius = 0.02\nresolution = 0.001\ntolerance = 1e-3\n";
+    let line = rejects("tolerance_both", scene, &[], "bodies[0].tolerance");
+    assert!(line.contains("not both"), "{line}");
+}
+
+#[test]
+fn tolerance_on_a_mesh() {
+    let scene = "[[bodies]]\nname = \"m\"\nshape = \"mesh\"\nmesh = \"m.stl\"\ntolerance = 1e-3\n";
+    let line = rejects("tolerance_mesh", scene, &[], "bodies[0].tolerance");
+    assert!(line.contains("used as written"), "{line}");
+}
+
+#[test]
+fn tolerance_out_of_reach() {
+    let scene = "[[bodies]]\nname = \"s\"\nshape = \"sphere\"\nradius = 0.02\ntolerance = 1e-9\n";
+    let line = rejects("tolerance_reach", scene, &[], "bodies[0].tolerance");
+    assert!(line.contains("not reached below"), "{line}");
+}

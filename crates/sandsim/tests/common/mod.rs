@@ -1,16 +1,18 @@
-//! The Python peers of the ROS 2 tests: Eclipse Cyclone DDS's binding and the
-//! MCAP reader, in a virtual environment under target/ (made by `.ci/run`, or
-//! here if missing: outside any network namespace, as pip needs the network).
+//! The Python peers of the tests: Eclipse Cyclone DDS's binding and the MCAP
+//! reader (ROS 2 tests), NumPy (the bench's reference), in a virtual
+//! environment under target/ (made by `.ci/run`, or here if missing: outside
+//! any network namespace, as pip needs the network).
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The Python packages the peers need, pinned.
-pub const PACKAGES: [&str; 3] = [
+pub const PACKAGES: [&str; 4] = [
     "cyclonedds==11.0.1",
     "mcap==1.6.0",
     "mcap-ros2-support==0.6.0",
+    "numpy==2.3.5",
 ];
 
 pub fn repo() -> PathBuf {
@@ -25,7 +27,7 @@ pub fn python() -> PathBuf {
     let venv = repo().join("target/python-peers");
     let python = venv.join("bin/python");
     let ready = Command::new(&python)
-        .args(["-c", "import cyclonedds.domain, mcap_ros2.decoder"])
+        .args(["-c", "import cyclonedds.domain, mcap_ros2.decoder, numpy"])
         .status()
         .is_ok_and(|s| s.success());
     if !ready {
