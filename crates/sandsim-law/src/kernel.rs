@@ -38,6 +38,30 @@ pub fn force_kernel(kernel: Kernel) {
     KERNEL_OVERRIDE.store(kernel as u8, Ordering::Relaxed);
 }
 
+/// The lane loop variant evaluations use on this CPU: `"avx512"`, `"avx2"` or
+/// `"baseline"` (after any [`force_kernel`]). Not part of the stable API.
+#[doc(hidden)]
+pub fn kernel_variant() -> &'static str {
+    let chosen = KERNEL_OVERRIDE.load(Ordering::Relaxed);
+    #[cfg(target_arch = "x86_64")]
+    {
+        let avx2 = std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma");
+        if chosen == Kernel::Auto as u8
+            && avx2
+            && std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+        {
+            return "avx512";
+        }
+        if chosen != Kernel::Baseline as u8 && avx2 {
+            return "avx2";
+        }
+    }
+    let _ = chosen;
+    "baseline"
+}
+
 /// Sums produced by the lane loop (body frame, before the factor -K).
 #[derive(Default)]
 pub(crate) struct LaneSums {

@@ -483,14 +483,22 @@ fn parallel_speedup(medium: &Medium, quick: bool) -> Result<Option<String>> {
             Isometry3::translation(0.0, 0.0, 0.0013),
             Vector3::new(0.0, 0.0, -0.1),
         );
-        sandsim_law::set_parallel(false);
-        let serial = seconds_per_call(budget, || {
-            black_box(evaluate(medium, &body, black_box(&half)));
-        });
-        sandsim_law::set_parallel(true);
-        let par = seconds_per_call(budget, || {
-            black_box(evaluate(medium, &body, black_box(&half)));
-        });
+        // Interleaved rounds, the median ratio: the second core of a shared
+        // machine comes and goes (steal time), and hits both alike.
+        let mut rounds = Vec::new();
+        for _ in 0..if quick { 1 } else { 7 } {
+            sandsim_law::set_parallel(false);
+            let serial = seconds_per_call(budget / 4, || {
+                black_box(evaluate(medium, &body, black_box(&half)));
+            });
+            sandsim_law::set_parallel(true);
+            let par = seconds_per_call(budget / 4, || {
+                black_box(evaluate(medium, &body, black_box(&half)));
+            });
+            rounds.push((serial / par, serial, par));
+        }
+        rounds.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (_, serial, par) = rounds[rounds.len() / 2];
         parts.push(format!(
             "{} facets {:.2}x ({:.0} -> {:.0} us)",
             body.len(),
@@ -613,13 +621,28 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     let effects = effects_section(quick)?;
     let kernel = kernel_section(quick, options.python.as_deref(), out)?;
 
-    let mut text =
-        String::from("force accuracy against cost (one core; errors against exact values):\n");
-    let mut md = String::from(
-        "Measured by `sandsim bench` on one core of this machine; errors against exact values \
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|c| {
+            c.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let machine = format!(
+        "machine: {cpu}, {cores} cores; kernel variant {}",
+        sandsim_law::kernel_variant()
+    );
+    let mut text = format!(
+        "{machine}\nforce accuracy against cost (one core; errors against exact values):\n"
+    );
+    let mut md = format!(
+        "Measured by `sandsim bench` on one core ({machine}); errors against exact values \
          (closed forms, or exact integrals on the true surface), never typed in.\n\n\
          | case | facets | edge | largest force error | time per evaluation | facets/s |\n\
-         |---|---:|---:|---:|---:|---:|\n",
+         |---|---:|---:|---:|---:|---:|\n"
     );
     for r in &rows {
         let line = format!(
@@ -710,7 +733,7 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     text += &format!("{away_line}\n");
     md += &format!("\n{away_line}.\n");
     text += &kernel.text;
-    md += &format!("\n{}", kernel.text.replace("\n  ", "\n- "));
+    md += &format!("\n- {}", kernel.text.replace("\n  ", "\n- "));
 
     let mut written = Vec::new();
     // Pareto plot: error against time per evaluation, one series per case.
@@ -779,6 +802,7 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     written.push(dyn_plot);
 
     let json = json!({
+        "machine": machine,
         "quick": quick,
         "force": rows.iter().map(|r| json!({
             "case": r.case, "edge_divisions": r.divisions, "edge_length": r.edge, "facets": r.facets,
