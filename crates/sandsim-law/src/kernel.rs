@@ -38,10 +38,15 @@ pub fn force_kernel(kernel: Kernel) {
     KERNEL_OVERRIDE.store(kernel as u8, Ordering::Relaxed);
 }
 
-/// The lane loop variant evaluations use on this CPU: `"avx512"`, `"avx2"` or
-/// `"baseline"` (after any [`force_kernel`]). Not part of the stable API.
-#[doc(hidden)]
-pub fn kernel_variant() -> &'static str {
+/// The variant the override and the CPU's features select.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Variant {
+    Avx512,
+    Avx2,
+    Baseline,
+}
+
+fn variant() -> Variant {
     let chosen = KERNEL_OVERRIDE.load(Ordering::Relaxed);
     #[cfg(target_arch = "x86_64")]
     {
@@ -52,14 +57,25 @@ pub fn kernel_variant() -> &'static str {
             && std::arch::is_x86_feature_detected!("avx512f")
             && std::arch::is_x86_feature_detected!("avx512vl")
         {
-            return "avx512";
+            return Variant::Avx512;
         }
         if chosen != Kernel::Baseline as u8 && avx2 {
-            return "avx2";
+            return Variant::Avx2;
         }
     }
     let _ = chosen;
-    "baseline"
+    Variant::Baseline
+}
+
+/// The lane loop variant evaluations use on this CPU: `"avx512"`, `"avx2"` or
+/// `"baseline"` (after any [`force_kernel`]). Not part of the stable API.
+#[doc(hidden)]
+pub fn kernel_variant() -> &'static str {
+    match variant() {
+        Variant::Avx512 => "avx512",
+        Variant::Avx2 => "avx2",
+        Variant::Baseline => "baseline",
+    }
 }
 
 /// Sums produced by the lane loop (body frame, before the factor -K).
@@ -95,26 +111,15 @@ pub(crate) fn normal_law_lanes(
     groups: Range<usize>,
     slow: &mut dyn FnMut(usize),
 ) -> LaneSums {
-    let chosen = KERNEL_OVERRIDE.load(Ordering::Relaxed);
-    #[cfg(target_arch = "x86_64")]
-    {
-        let avx2 = std::arch::is_x86_feature_detected!("avx2")
-            && std::arch::is_x86_feature_detected!("fma");
-        if chosen == Kernel::Auto as u8
-            && avx2
-            && std::arch::is_x86_feature_detected!("avx512f")
-            && std::arch::is_x86_feature_detected!("avx512vl")
-        {
-            // SAFETY: the CPU supports the features the function is compiled for.
-            return unsafe { lanes_avx512(facets, f, groups, slow) };
-        }
-        if chosen != Kernel::Baseline as u8 && avx2 {
-            // SAFETY: as above.
-            return unsafe { lanes_avx2(facets, f, groups, slow) };
-        }
+    match variant() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: variant() saw the CPU support the features the function is compiled for.
+        Variant::Avx512 => unsafe { lanes_avx512(facets, f, groups, slow) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        Variant::Avx2 => unsafe { lanes_avx2(facets, f, groups, slow) },
+        _ => lanes::<false>(facets, f, groups, slow),
     }
-    let _ = chosen;
-    lanes::<false>(facets, f, groups, slow)
 }
 
 #[cfg(target_arch = "x86_64")]

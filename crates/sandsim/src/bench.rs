@@ -737,29 +737,14 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
 
     let mut written = Vec::new();
     // Pareto plot: error against time per evaluation, one series per case.
-    let mut series = Vec::new();
-    for (i, (label, _)) in orders.iter().enumerate() {
-        let points: Vec<(f64, f64)> = rows
+    let series = marked_lines(orders.iter().map(|(label, _)| {
+        let points = rows
             .iter()
             .filter(|r| &r.case == label && r.error > ROUNDING)
             .map(|r| (r.seconds * 1e6, r.error))
             .collect();
-        if points.is_empty() {
-            continue;
-        }
-        series.push(Series {
-            label: label.clone(),
-            points: points.clone(),
-            markers: true,
-            color: i,
-        });
-        series.push(Series {
-            label: String::new(),
-            points,
-            markers: false,
-            color: i,
-        });
-    }
+        (label.clone(), points)
+    }));
     let pareto = out.join("pareto.svg");
     loglog_plot(
         &pareto,
@@ -769,28 +754,16 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
         &series,
     )?;
     written.push(pareto);
-    let mut series = Vec::new();
-    for (i, (label, _)) in drop_orders.iter().enumerate() {
-        let points: Vec<(f64, f64)> = drops
+    let series = marked_lines(drop_orders.iter().map(|(label, _)| {
+        let points = drops
             .iter()
             .filter(|d| {
                 label.starts_with(&d.world) && label.ends_with(&format!("R/{}", d.divisions))
             })
             .map(|d| (d.wall_per_simulated, d.error))
             .collect();
-        series.push(Series {
-            label: label.clone(),
-            points: points.clone(),
-            markers: true,
-            color: i,
-        });
-        series.push(Series {
-            label: String::new(),
-            points,
-            markers: false,
-            color: i,
-        });
-    }
+        (label.clone(), points)
+    }));
     let dyn_plot = out.join("dynamics.svg");
     loglog_plot(
         &dyn_plot,
@@ -837,6 +810,29 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
         markdown: md,
         written,
     })
+}
+
+/// Each (label, points) as markers joined by a line of one colour; empty ones left out.
+fn marked_lines(curves: impl Iterator<Item = (String, Vec<(f64, f64)>)>) -> Vec<Series> {
+    let mut series = Vec::new();
+    for (color, (label, points)) in curves.enumerate() {
+        if points.is_empty() {
+            continue;
+        }
+        series.push(Series {
+            label,
+            points: points.clone(),
+            markers: true,
+            color,
+        });
+        series.push(Series {
+            label: String::new(),
+            points,
+            markers: false,
+            color,
+        });
+    }
+    series
 }
 
 /// Replaces the text between [`README_BEGIN`] and [`README_END`] in `readme`
