@@ -45,7 +45,7 @@ use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 
 use crate::analytic::{self, Intruder};
 use crate::facets::FacetMesh;
-use crate::medium::{Law, Medium};
+use crate::medium::Medium;
 use crate::mesh::{MeshError, TriMesh, MAX_GENERATED_TRIANGLES};
 use crate::wrench::{evaluate, BodyState};
 
@@ -604,7 +604,6 @@ pub fn resolution_for(shape: &ExactShape, tolerance: f64) -> Result<Choice, Accu
         return Err(AccuracyError::BadTolerance(tolerance));
     }
     let medium = Medium::default();
-    debug_assert_eq!(medium.law(), Law::Normal);
     let states = check_states(shape);
     let mut best = f64::INFINITY;
     let mut last_facets = 0;

@@ -437,6 +437,8 @@ fn kernel_section(quick: bool, python: Option<&Path>, out: &Path) -> Result<Kern
     let numpy_json = match &numpy {
         Ok(np) => {
             let ours = evaluate(&medium, &body, &half).wrench;
+            // Relative force difference, and the torque difference over the
+            // torque scale |F| x radius (0.05 m): one figure for both.
             let agree = ((np.force - ours.force).norm() / ours.force.norm())
                 .max((np.torque - ours.torque).norm() / ours.force.norm() / 0.05);
             text += &format!(
