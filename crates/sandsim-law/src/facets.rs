@@ -76,8 +76,12 @@ pub(crate) struct Hot {
     pub exz: Vec<f64>,
     pub eyz: Vec<f64>,
     /// Bounding sphere `[x, y, z, r]` (m) of each run of [`GROUP`] consecutive
-    /// facets: a run wholly above the surface is skipped by the kernel.
+    /// facets (a patch, see [`patch_order`]): a run wholly above the surface is
+    /// skipped by the kernel. It contains every facet's sphere of `radius`.
     pub groups: Vec<[f64; 4]>,
+    /// The same runs' sums and bounds, for groups wholly submerged and wholly
+    /// leading (summed in closed form) or wholly trailing (no force).
+    pub sums: Vec<GroupSums>,
     /// The lane loop's copy of the data above, [`PACK`] facets per pack
     /// (the last one padded with inert facets: zero area, normal and radius).
     pub packs: Vec<Pack>,
@@ -110,6 +114,101 @@ pub(crate) struct Pack {
 
 /// Facets per bounding group (a multiple of every lane width).
 pub(crate) const GROUP: usize = 64;
+
+/// What the kernel needs of a group of facets to sum it without visiting its
+/// facets, when the group is wholly submerged and wholly leading (body frame,
+/// SI units).
+///
+/// There every facet contributes `A z_c n` to the force sum and
+/// `A z_c m - (J u) x n` to the moment sum, with `z_c = h0 - u . c` linear in
+/// the surface `(u, h0)`: the group's sums are `h0 an - anc u` and
+/// `h0 am - amc u`, whatever the pose.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct GroupSums {
+    /// sum of A n, m^2.
+    pub an: [f64; 3],
+    /// sum of A n c^T, row-major (`anc[3 a + b]` = sum A n_a c_b), m^3.
+    pub anc: [f64; 9],
+    /// sum of A m (m = c x n), m^3.
+    pub am: [f64; 3],
+    /// sum of A m c^T + [Q_x Q_y Q_z] (`amc[3 a + b]` = sum A m_a c_b + Q_b,a), m^4.
+    pub amc: [f64; 9],
+    /// Mean of the facets' normals, and the largest distance of a normal from it.
+    pub n_mean: [f64; 3],
+    pub n_spread: f64,
+    /// Mean of the facets' m = c x n (m), and the largest distance of one from it (m).
+    pub m_mean: [f64; 3],
+    pub m_spread: f64,
+    /// Largest facet `radius`, m.
+    pub radius_max: f64,
+    /// Facets in the group.
+    pub count: f64,
+}
+
+impl GroupSums {
+    fn of(hot: &Hot, range: std::ops::Range<usize>) -> GroupSums {
+        let mut s = GroupSums {
+            count: range.len() as f64,
+            ..GroupSums::default()
+        };
+        let at = |v: [&Vec<f64>; 3], i: usize| Vector3::new(v[0][i], v[1][i], v[2][i]);
+        let normal = |i| at([&hot.nx, &hot.ny, &hot.nz], i);
+        let moment = |i| at([&hot.mx, &hot.my, &hot.mz], i);
+        let mut n_sum = Vector3::zeros();
+        let mut m_sum = Vector3::zeros();
+        for i in range.clone() {
+            let (n, m) = (normal(i), moment(i));
+            let c = at([&hot.cx, &hot.cy, &hot.cz], i);
+            let a = hot.area[i];
+            for r in 0..3 {
+                s.an[r] += a * n[r];
+                s.am[r] += a * m[r];
+                for col in 0..3 {
+                    s.anc[3 * r + col] += a * n[r] * c[col];
+                    s.amc[3 * r + col] += a * m[r] * c[col] + hot.q[3 * col + r][i];
+                }
+            }
+            n_sum += n;
+            m_sum += m;
+            s.radius_max = s.radius_max.max(hot.radius[i]);
+        }
+        let (n_mean, m_mean) = (n_sum / s.count, m_sum / s.count);
+        for i in range {
+            s.n_spread = s.n_spread.max((normal(i) - n_mean).norm());
+            s.m_spread = s.m_spread.max((moment(i) - m_mean).norm());
+        }
+        s.n_mean = n_mean.into();
+        s.m_mean = m_mean.into();
+        s
+    }
+}
+
+/// Orders `items` (a key and a facet index) into runs of [`GROUP`] that are
+/// compact in the key: recursive bisection at the median of the widest key
+/// coordinate, every left part a whole number of groups (so only the last run
+/// can be short). The key is the centroid and the normal times half the body's
+/// diagonal, so that a run holds neighbouring facets that face one way.
+fn patch_order(items: &mut [([f64; 6], usize)]) {
+    if items.len() <= GROUP {
+        return;
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 6], [f64::NEG_INFINITY; 6]);
+    for (key, _) in items.iter() {
+        for d in 0..6 {
+            lo[d] = lo[d].min(key[d]);
+            hi[d] = hi[d].max(key[d]);
+        }
+    }
+    let axis = (0..6)
+        .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
+        .unwrap_or(0);
+    // At least one group on each side: 0 < left < len.
+    let left = items.len().div_ceil(GROUP) / 2 * GROUP;
+    items.select_nth_unstable_by(left, |a, b| a.0[axis].total_cmp(&b.0[axis]));
+    let (l, r) = items.split_at_mut(left);
+    patch_order(l);
+    patch_order(r);
+}
 
 impl FacetMesh {
     /// Prepares `mesh` (see [`TriMesh::prepare`]) and precomputes the facet data.
@@ -146,6 +245,8 @@ impl FacetMesh {
         let mut skipped = 0usize;
         let mut volume = 0.0;
         let mut total_area = 0.0;
+        // The facets that carry force, with their corners, normals and centroids.
+        let mut kept = Vec::with_capacity(n);
         for tri in &mesh.triangles {
             let p = [
                 mesh.vertices[tri[0] as usize],
@@ -154,7 +255,6 @@ impl FacetMesh {
             ];
             let cross = (p[1] - p[0]).cross(&(p[2] - p[0]));
             let double_area = cross.norm();
-            let area = 0.5 * double_area;
             let normal = cross / double_area;
             if double_area.is_nan() || double_area <= 0.0 || !normal.iter().all(|x| x.is_finite()) {
                 // A zero-area sliver that prepare() had to keep to stay closed:
@@ -163,6 +263,30 @@ impl FacetMesh {
                 continue;
             }
             let c = Point3::from((p[0].coords + p[1].coords + p[2].coords) / 3.0);
+            kept.push((p, 0.5 * double_area, normal, c));
+        }
+        // Consecutive facets form the kernel's groups: order them into compact
+        // patches of similar normals, so that a group lies wholly on one side
+        // of the surface and of the leading line as often as possible.
+        let (lo, hi) = mesh.vertices.iter().fold(
+            (
+                Vector3::repeat(f64::INFINITY),
+                Vector3::repeat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.inf(&p.coords), hi.sup(&p.coords)),
+        );
+        let normal_weight = 0.5 * (hi - lo).norm();
+        let mut order: Vec<([f64; 6], usize)> = kept
+            .iter()
+            .enumerate()
+            .map(|(i, (_, _, nrm, c))| {
+                let k = nrm * normal_weight;
+                ([c.x, c.y, c.z, k.x, k.y, k.z], i)
+            })
+            .collect();
+        patch_order(&mut order);
+        for &(_, index) in &order {
+            let (p, area, normal, c) = kept[index];
             let d = [p[0] - c, p[1] - c, p[2] - c];
             let radius = d.iter().map(|v| v.norm()).fold(0.0, f64::max);
             // integral of (r-c)(r-c)^T over the triangle = A/12 * sum d_i d_i^T (sum d_i = 0).
@@ -232,6 +356,10 @@ impl FacetMesh {
                     .fold(0.0, f64::max);
                 [c.x, c.y, c.z, r]
             })
+            .collect();
+        hot.sums = (0..hot.area.len())
+            .step_by(GROUP)
+            .map(|start| GroupSums::of(&hot, start..(start + GROUP).min(hot.area.len())))
             .collect();
         hot.packs = (0..hot.area.len())
             .step_by(PACK)

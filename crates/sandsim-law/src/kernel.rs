@@ -10,11 +10,11 @@
 //! kernel forms `(J u) x n` with nine multiply-adds per facet.
 
 use std::ops::Range;
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
-use crate::facets::{FacetMesh, Hot, GROUP, PACK};
+use crate::facets::{FacetMesh, GroupSums, Hot, GROUP, PACK};
 
 /// The compiled variants of the lane loop.
 #[doc(hidden)]
@@ -36,6 +36,17 @@ static KERNEL_OVERRIDE: AtomicU8 = AtomicU8::new(Kernel::Auto as u8);
 #[doc(hidden)]
 pub fn force_kernel(kernel: Kernel) {
     KERNEL_OVERRIDE.store(kernel as u8, Ordering::Relaxed);
+}
+
+static GROUP_SUMS: AtomicBool = AtomicBool::new(true);
+
+/// Turns the closed-form sums of whole facet groups on or off for the whole
+/// process (on by default): off, every facet goes through the lane loop. The
+/// benches measure the loop alone with it off; tests compare the two. Not part
+/// of the stable API.
+#[doc(hidden)]
+pub fn force_group_sums(on: bool) {
+    GROUP_SUMS.store(on, Ordering::Relaxed);
 }
 
 /// The variant the override and the CPU's features select.
@@ -89,6 +100,8 @@ pub(crate) struct LaneSums {
     pub fast: usize,
     /// Fast or trailing facets wholly below the surface.
     pub submerged: usize,
+    /// Facets summed by whole groups (counted in `fast` or `submerged` too).
+    pub grouped: usize,
 }
 
 /// Inputs of the lane loop, body frame.
@@ -98,6 +111,8 @@ pub(crate) struct LaneFrame {
     pub h0: f64,
     pub v: [f64; 3],
     pub w: [f64; 3],
+    /// |v| and |w|.
+    pub v_norm: f64,
     pub w_norm: f64,
     pub thr: f64,
 }
@@ -170,7 +185,9 @@ fn lanes<const FUSED: bool>(
     let [vx, vy, vz] = f.v;
     let [wx, wy, wz] = f.w;
     let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
+    let use_sums = GROUP_SUMS.load(Ordering::Relaxed);
     let mut total = [0.0f64; 8];
+    let mut grouped = 0.0;
     let first = groups.start;
     let packs = &h.packs[(groups.start * PACKS_PER_GROUP).min(h.packs.len())
         ..(groups.end * PACKS_PER_GROUP).min(h.packs.len())];
@@ -178,7 +195,12 @@ fn lanes<const FUSED: bool>(
         let g = first + g;
         // A group of facets wholly above the surface adds exactly nothing.
         let [gx, gy, gz, gr] = h.groups[g];
-        if h0 - madd::<FUSED>(ux, gx, madd::<FUSED>(uy, gy, uz * gz)) + gr < 0.0 {
+        let depth = h0 - madd::<FUSED>(ux, gx, madd::<FUSED>(uy, gy, uz * gz));
+        if depth + gr < 0.0 {
+            continue;
+        }
+        if use_sums && depth - gr >= 0.0 && whole_group::<FUSED>(&h.sums[g], f, &mut total) {
+            grouped += h.sums[g].count;
             continue;
         }
         // Per-lane sums of this group (the compiler keeps them in registers),
@@ -268,7 +290,46 @@ fn lanes<const FUSED: bool>(
         moment: Vector3::new(total[3], total[4], total[5]),
         fast: total[6] as usize,
         submerged: total[7] as usize,
+        grouped: grouped as usize,
     }
+}
+
+/// A group wholly below the surface (every facet's `zc - radius >= 0`): if
+/// the bounds on its normals say that every facet is wholly leading (or wholly
+/// trailing), adds what the lanes would add (in closed form) and returns true.
+///
+/// The normal speed of any point of facet i is `n_i . v + m_i . w + d . (n_i x w)`
+/// with |d| <= radius_i, so it lies within `|v| n_spread + |w| (m_spread + radius_max)`
+/// of the group's `n_mean . v + m_mean . w`: the lanes' own test, bounded.
+#[inline(always)]
+fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 8]) -> bool {
+    let [ux, uy, uz] = f.u;
+    let dot = |a: &[f64; 3], b: &[f64; 3]| {
+        madd::<FUSED>(a[0], b[0], madd::<FUSED>(a[1], b[1], a[2] * b[2]))
+    };
+    let mid = dot(&s.n_mean, &f.v) + dot(&s.m_mean, &f.w);
+    let slack = madd::<FUSED>(s.n_spread, f.v_norm, (s.m_spread + s.radius_max) * f.w_norm);
+    if mid + slack <= f.thr {
+        total[7] += s.count; // wholly trailing: submerged, no force
+        return true;
+    }
+    if mid - slack <= f.thr {
+        return false;
+    }
+    let row = |p: &[f64; 9], a: usize| {
+        madd::<FUSED>(
+            p[3 * a],
+            ux,
+            madd::<FUSED>(p[3 * a + 1], uy, p[3 * a + 2] * uz),
+        )
+    };
+    for a in 0..3 {
+        total[a] += madd::<FUSED>(f.h0, s.an[a], -row(&s.anc, a));
+        total[3 + a] += madd::<FUSED>(f.h0, s.am[a], -row(&s.amc, a));
+    }
+    total[6] += s.count;
+    total[7] += s.count;
+    true
 }
 
 /// A facet the lane test could not settle (its bounding radius straddles the

@@ -37,7 +37,7 @@ mod facets;
 pub mod impact;
 mod kernel;
 #[doc(hidden)]
-pub use kernel::{force_kernel, kernel_variant, Kernel};
+pub use kernel::{force_group_sums, force_kernel, kernel_variant, Kernel};
 mod medium;
 pub mod mesh;
 pub mod validation;

@@ -128,6 +128,11 @@ pub struct EvalStats {
     pub submerged_facets: usize,
     /// Facets that were clipped (at the surface or at the leading line) and integrated piecewise.
     pub clipped_facets: usize,
+    /// Facets of the normal law summed a whole group at a time in closed form
+    /// (groups of neighbouring facets wholly submerged and wholly leading or
+    /// wholly trailing) instead of one by one; also counted in
+    /// `submerged_facets` and, when leading, `quasi_static_facets`.
+    pub grouped_facets: usize,
     /// Facets that contributed to the quasi-static term.
     pub quasi_static_facets: usize,
     /// Facets that contributed to the inertial drag (0 unless enabled).
@@ -298,12 +303,13 @@ pub fn try_evaluate(
     if medium.has(Effect::QuasiStatic) {
         match medium.law() {
             Law::Normal if friction == 0.0 => {
-                let (f, t, used, clipped, submerged) = normal_law(facets, &frame, k);
+                let (f, t, used, clipped, submerged, grouped) = normal_law(facets, &frame, k);
                 force += f;
                 torque += t;
                 stats.quasi_static_facets = used;
                 stats.clipped_facets += clipped;
                 stats.submerged_facets = submerged;
+                stats.grouped_facets = grouped;
                 counted = true;
             }
             Law::Normal => {
@@ -397,10 +403,10 @@ pub fn set_parallel(on: bool) {
     PARALLEL.store(on, std::sync::atomic::Ordering::Relaxed);
 }
 
-type Partial = (Vector3<f64>, Vector3<f64>, usize, usize, usize);
+type Partial = (Vector3<f64>, Vector3<f64>, usize, usize, usize, usize);
 
 /// The normal law through the lane kernel. Returns (force, torque about the
-/// origin, facets used, facets clipped, facets submerged), body frame.
+/// origin, facets used, facets clipped, facets submerged, facets grouped), body frame.
 fn normal_law(facets: &FacetMesh, frame: &Frame, k: f64) -> Partial {
     let groups = facets.hot.groups.len();
     let chunk = |c: usize| {
@@ -408,8 +414,17 @@ fn normal_law(facets: &FacetMesh, frame: &Frame, k: f64) -> Partial {
         normal_law_groups(facets, frame, k, start..(start + CHUNK_GROUPS).min(groups))
     };
     let chunks = groups.div_ceil(CHUNK_GROUPS);
-    let add = |a: Partial, p: Partial| (a.0 + p.0, a.1 + p.1, a.2 + p.2, a.3 + p.3, a.4 + p.4);
-    let zero = (Vector3::zeros(), Vector3::zeros(), 0, 0, 0);
+    let add = |a: Partial, p: Partial| {
+        (
+            a.0 + p.0,
+            a.1 + p.1,
+            a.2 + p.2,
+            a.3 + p.3,
+            a.4 + p.4,
+            a.5 + p.5,
+        )
+    };
+    let zero = (Vector3::zeros(), Vector3::zeros(), 0, 0, 0, 0);
     #[cfg(feature = "parallel")]
     if facets.len() >= PARALLEL_MIN_FACETS && PARALLEL.load(std::sync::atomic::Ordering::Relaxed) {
         use rayon::prelude::*;
@@ -438,6 +453,7 @@ fn normal_law_groups(
         h0: frame.h0,
         v: [frame.v.x, frame.v.y, frame.v.z],
         w: [frame.w.x, frame.w.y, frame.w.z],
+        v_norm: frame.v.norm(),
         w_norm: frame.w_norm,
         thr: frame.tol,
     };
@@ -489,6 +505,7 @@ fn normal_law_groups(
         sums.fast + exact_slow + clipped,
         clipped,
         sums.submerged + band_submerged,
+        sums.grouped,
     )
 }
 

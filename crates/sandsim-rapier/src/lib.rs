@@ -267,6 +267,9 @@ pub struct PluginStats {
     pub tangential_facets: u64,
     /// Facets clipped at the surface or at the leading line.
     pub clipped_facets: u64,
+    /// Facets the normal law summed a whole group at a time in closed form
+    /// (see [`EvalStats::grouped_facets`]).
+    pub grouped_facets: u64,
 }
 
 impl PluginStats {
@@ -278,6 +281,7 @@ impl PluginStats {
         self.drag_facets += other.drag_facets;
         self.tangential_facets += other.tangential_facets;
         self.clipped_facets += other.clipped_facets;
+        self.grouped_facets += other.grouped_facets;
     }
 
     fn add(&mut self, stats: &EvalStats) {
@@ -286,6 +290,7 @@ impl PluginStats {
         self.drag_facets += stats.drag_facets as u64;
         self.tangential_facets += stats.tangential_facets as u64;
         self.clipped_facets += stats.clipped_facets as u64;
+        self.grouped_facets += stats.grouped_facets as u64;
     }
 }
 

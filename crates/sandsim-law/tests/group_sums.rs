@@ -1,0 +1,126 @@
+//! Summing a whole group of facets in closed form (groups wholly submerged and
+//! wholly leading or trailing) gives the wrench and the counters of visiting
+//! every facet, to rounding, in any pose and twist.
+use nalgebra::{Isometry3, Vector3};
+use sandsim_law::{evaluate, force_group_sums, BodyState, FacetMesh, Medium, TriMesh};
+
+/// (name, mesh, size in m, extra depth of the body origin in m, least share
+/// of the facets that the states below sum by groups)
+fn bodies() -> Vec<(&'static str, FacetMesh, f64, f64, f64)> {
+    let mesh = |m: TriMesh| FacetMesh::new(m).unwrap();
+    vec![
+        // 24 648 facets: about half of them in whole groups over the states below.
+        (
+            "sphere",
+            mesh(TriMesh::sphere(0.05, 0.002).unwrap()),
+            0.05,
+            0.0,
+            0.4,
+        ),
+        // Side facets span the height and radiate from the cap centres: every
+        // group is too large to lie wholly on one side; the lanes do it all.
+        (
+            "cylinder",
+            mesh(TriMesh::cylinder(0.02, 0.08, 0.002).unwrap()),
+            0.04,
+            0.0,
+            0.0,
+        ),
+        (
+            "box foot",
+            mesh(TriMesh::cuboid(Vector3::new(0.06, 0.04, 0.02), 0.002).unwrap()),
+            0.03,
+            0.0,
+            0.4,
+        ),
+        // A foot whose body origin is far from its mesh (a link frame at the
+        // hip): the closed form's h0 and u . c are large and nearly cancel.
+        (
+            "offset sphere",
+            mesh(
+                TriMesh::sphere(0.03, 0.002)
+                    .unwrap()
+                    .transformed(&Isometry3::translation(0.2, -0.1, -0.3)),
+            ),
+            0.03,
+            // the offset's length: the sphere is below the origin's depth
+            0.374,
+            0.4,
+        ),
+    ]
+}
+
+fn states(size: f64, extra: f64) -> Vec<BodyState> {
+    let mut out = Vec::new();
+    for (i, depth) in [0.3, 1.0, 3.0].into_iter().enumerate() {
+        for (j, tilt) in [
+            Vector3::zeros(),
+            Vector3::new(0.4, -0.2, 0.1),
+            Vector3::new(-1.2, 0.7, 2.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for (v, w) in [
+                (Vector3::new(0.0, 0.0, -0.1), Vector3::zeros()),
+                (Vector3::new(0.08, 0.0, -0.05), Vector3::zeros()),
+                (Vector3::new(0.03, -0.02, -0.1), Vector3::new(0.5, 2.0, 1.0)),
+                (Vector3::new(0.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 3.0)),
+            ] {
+                // Vary the height a little so that no state sits on a symmetry.
+                let z = -extra - depth * size + 1e-3 * (i + 3 * j) as f64;
+                out.push(BodyState {
+                    world_from_body: Isometry3::new(Vector3::new(0.01, -0.02, z), tilt),
+                    linear_velocity: v,
+                    angular_velocity: w,
+                });
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn group_sums_equal_the_facet_by_facet_wrench() {
+    let medium = Medium::default();
+    for (name, body, size, extra, share) in bodies() {
+        let (mut grouped, mut visited) = (0, 0);
+        for state in states(size, extra) {
+            force_group_sums(false);
+            let each = evaluate(&medium, &body, &state);
+            force_group_sums(true);
+            let sums = evaluate(&medium, &body, &state);
+            assert_eq!(each.stats.grouped_facets, 0);
+            assert!(!sums.stats.rejected);
+            let stats = sandsim_law::EvalStats {
+                grouped_facets: 0,
+                ..sums.stats
+            };
+            assert_eq!(stats, each.stats, "{name}: {state:?}");
+            // A different order of summation: a few ulps per facet, on sums
+            // of up to 1e4 terms of one sign per face.
+            // Rounding is relative to the terms summed, not to the net force
+            // (which cancels to nothing for a box spun about a vertical
+            // axis): the whole surface at the deepest point's depth.
+            let deepest = -state.world_from_body.translation.vector.z + body.reach();
+            let scale = medium.pressure_gradient() * body.area() * deepest;
+            let df = (sums.wrench.force - each.wrench.force).norm();
+            let dt = (sums.wrench.torque - each.wrench.torque).norm();
+            assert!(
+                df <= 1e-12 * scale,
+                "{name}: force off by {df:e} of {scale:e}"
+            );
+            // Torques about the origin: lever arms up to the reach.
+            assert!(
+                dt <= 1e-12 * scale * body.reach(),
+                "{name}: torque off by {dt:e}"
+            );
+            grouped += sums.stats.grouped_facets;
+            visited += body.len();
+        }
+        assert!(
+            grouped as f64 >= share * visited as f64,
+            "{name}: only {grouped} of {visited} facets were summed by groups"
+        );
+    }
+}
