@@ -5,10 +5,14 @@
 //! Spheres of about 1k, 10k and 100k facets, half submerged and descending
 //! (the quasi-static normal law, the paper's case), a rotating and tilted
 //! variant, the drag term, and a body wholly above the surface (the culling
-//! cost). Throughput is reported in facets per second (criterion "elements").
+//! cost), and the lane loop alone (`*_lanes`: every facet visited, without
+//! the closed-form sums of whole groups). Throughput is reported in facets per second (criterion "elements").
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nalgebra::{Isometry3, Vector3};
-use sandsim_law::{evaluate, BodyState, Effect, Effects, FacetMesh, Medium, MediumParams, TriMesh};
+use sandsim_law::{
+    evaluate, force_group_sums, BodyState, Effect, Effects, FacetMesh, Medium, MediumParams,
+    TriMesh,
+};
 use std::hint::black_box;
 
 fn sphere(target_facets: usize) -> FacetMesh {
@@ -56,6 +60,14 @@ fn kernel(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("buried", n), &body, |b, body| {
             b.iter(|| evaluate(black_box(&medium), black_box(body), black_box(&buried)))
         });
+        // The lane loop alone: every facet visited, no closed-form group sums.
+        for (name, state) in [("half_submerged_lanes", &half), ("buried_lanes", &buried)] {
+            group.bench_with_input(BenchmarkId::new(name, n), &body, |b, body| {
+                force_group_sums(false);
+                b.iter(|| evaluate(black_box(&medium), black_box(body), black_box(state)));
+                force_group_sums(true);
+            });
+        }
         group.bench_with_input(BenchmarkId::new("tilted_spinning", n), &body, |b, body| {
             b.iter(|| evaluate(black_box(&medium), black_box(body), black_box(&spinning)))
         });

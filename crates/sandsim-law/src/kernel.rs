@@ -186,8 +186,8 @@ fn lanes<const FUSED: bool>(
     let [wx, wy, wz] = f.w;
     let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
     let use_sums = GROUP_SUMS.load(Ordering::Relaxed);
-    let mut total = [0.0f64; 8];
-    let mut grouped = 0.0;
+    // Sums: force (3), moment (3), fast, submerged, grouped facets.
+    let mut total = [0.0f64; 9];
     let first = groups.start;
     let packs = &h.packs[(groups.start * PACKS_PER_GROUP).min(h.packs.len())
         ..(groups.end * PACKS_PER_GROUP).min(h.packs.len())];
@@ -200,7 +200,6 @@ fn lanes<const FUSED: bool>(
             continue;
         }
         if use_sums && depth - gr >= 0.0 && whole_group::<FUSED>(&h.sums[g], f, &mut total) {
-            grouped += h.sums[g].count;
             continue;
         }
         // Per-lane sums of this group (the compiler keeps them in registers),
@@ -290,7 +289,7 @@ fn lanes<const FUSED: bool>(
         moment: Vector3::new(total[3], total[4], total[5]),
         fast: total[6] as usize,
         submerged: total[7] as usize,
-        grouped: grouped as usize,
+        grouped: total[8] as usize,
     }
 }
 
@@ -302,7 +301,7 @@ fn lanes<const FUSED: bool>(
 /// with |d| <= radius_i, so it lies within `|v| n_spread + |w| (m_spread + radius_max)`
 /// of the group's `n_mean . v + m_mean . w`: the lanes' own test, bounded.
 #[inline(always)]
-fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 8]) -> bool {
+fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 9]) -> bool {
     let [ux, uy, uz] = f.u;
     let dot = |a: &[f64; 3], b: &[f64; 3]| {
         madd::<FUSED>(a[0], b[0], madd::<FUSED>(a[1], b[1], a[2] * b[2]))
@@ -311,6 +310,7 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
     let slack = madd::<FUSED>(s.n_spread, f.v_norm, (s.m_spread + s.radius_max) * f.w_norm);
     if mid + slack <= f.thr {
         total[7] += s.count; // wholly trailing: submerged, no force
+        total[8] += s.count;
         return true;
     }
     if mid - slack <= f.thr {
@@ -329,6 +329,7 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
     }
     total[6] += s.count;
     total[7] += s.count;
+    total[8] += s.count;
     true
 }
 
@@ -337,7 +338,7 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
 /// is much tighter for slivers; what that settles is summed here as the lanes
 /// would, the rest goes to the exact slow path.
 #[inline(always)]
-fn recheck(h: &Hot, f: &LaneFrame, i: usize, total: &mut [f64; 8], slow: &mut dyn FnMut(usize)) {
+fn recheck(h: &Hot, f: &LaneFrame, i: usize, total: &mut [f64; 9], slow: &mut dyn FnMut(usize)) {
     let [ux, uy, uz] = f.u;
     let [wx, wy, wz] = f.w;
     let spread = |a: [f64; 3]| {
