@@ -55,26 +55,17 @@ pub(crate) struct Hot {
     /// Largest distance from the centroid to a vertex, m.
     pub radius: Vec<f64>,
     /// Centroidal second moment of area J = integral (r - c)(r - c)^T dA, m^4
-    /// (symmetric: xx, yy, zz, xy, xz, yz).
-    pub jxx: Vec<f64>,
-    pub jyy: Vec<f64>,
-    pub jzz: Vec<f64>,
-    pub jxy: Vec<f64>,
-    pub jxz: Vec<f64>,
-    pub jyz: Vec<f64>,
+    /// (symmetric: xx, yy, zz, xy, xz, yz), one record per facet.
+    pub j: Vec<[f64; 6]>,
     /// Q_k = (J e_k) x n for k = x, y, z, m^4: `q[3 k + c]` is component c of Q_k,
     /// so that `(J u) x n = sum_k u_k Q_k`.
     pub q: [Vec<f64>; 9],
     /// Vertex spread E = sum over the vertices of d d^T (d = vertex - centroid),
     /// m^2 (xx, yy, zz, xy, xz, yz): along any unit direction a, every vertex
     /// lies within sqrt(a^T E a) of the centroid. Tighter than `radius` for
-    /// slivers, which the kernel then keeps on its fast path.
-    pub exx: Vec<f64>,
-    pub eyy: Vec<f64>,
-    pub ezz: Vec<f64>,
-    pub exy: Vec<f64>,
-    pub exz: Vec<f64>,
-    pub eyz: Vec<f64>,
+    /// slivers, which the kernel then keeps on its fast path. One record per
+    /// facet (read only for the few facets the lanes cannot settle).
+    pub spread: Vec<[f64; 6]>,
     /// Bounding sphere `[x, y, z, r]` (m) of each run of [`GROUP`] consecutive
     /// facets (a patch, see [`patch_order`]): a run wholly above the surface is
     /// skipped by the kernel. It contains every facet's sphere of `radius`.
@@ -229,18 +220,14 @@ impl FacetMesh {
             &mut hot.nz,
             &mut hot.area,
             &mut hot.radius,
-            &mut hot.jxx,
-            &mut hot.jyy,
-            &mut hot.jzz,
-            &mut hot.jxy,
-            &mut hot.jxz,
-            &mut hot.jyz,
             &mut hot.mx,
             &mut hot.my,
             &mut hot.mz,
         ] {
             v.reserve_exact(n);
         }
+        hot.j.reserve_exact(n);
+        hot.spread.reserve_exact(n);
         let mut corners = Vec::with_capacity(n);
         let mut skipped = 0usize;
         let mut volume = 0.0;
@@ -324,18 +311,10 @@ impl FacetMesh {
                 }
             }
             let e = |a: usize, b: usize| d[0][a] * d[0][b] + d[1][a] * d[1][b] + d[2][a] * d[2][b];
-            hot.exx.push(e(0, 0));
-            hot.eyy.push(e(1, 1));
-            hot.ezz.push(e(2, 2));
-            hot.exy.push(e(0, 1));
-            hot.exz.push(e(0, 2));
-            hot.eyz.push(e(1, 2));
-            hot.jxx.push(j(0, 0));
-            hot.jyy.push(j(1, 1));
-            hot.jzz.push(j(2, 2));
-            hot.jxy.push(j(0, 1));
-            hot.jxz.push(j(0, 2));
-            hot.jyz.push(j(1, 2));
+            hot.spread
+                .push([e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)]);
+            hot.j
+                .push([j(0, 0), j(1, 1), j(2, 2), j(0, 1), j(0, 2), j(1, 2)]);
             corners.push(p);
             volume += p[0].coords.dot(&p[1].coords.cross(&p[2].coords)) / 6.0;
             total_area += area;

@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
-use crate::facets::{FacetMesh, GroupSums, Hot, GROUP, PACK};
+use crate::facets::{FacetMesh, GroupSums, Hot, Pack, GROUP, PACK};
 
 /// The compiled variants of the lane loop.
 #[doc(hidden)]
@@ -118,13 +118,14 @@ pub(crate) struct LaneFrame {
 }
 
 /// Runs the lane loop over the facet groups `groups` (of [`GROUP`] facets);
-/// calls `slow(i)` for every facet that needs clipping or an exact vertex
-/// test (straddling the surface, or partly leading).
+/// calls `slow(i, pack, lane)` for every facet `i` (lane `lane` of `pack`)
+/// that needs clipping or an exact vertex test (straddling the surface, or
+/// partly leading).
 pub(crate) fn normal_law_lanes(
     facets: &FacetMesh,
     f: &LaneFrame,
     groups: Range<usize>,
-    slow: &mut dyn FnMut(usize),
+    slow: &mut dyn FnMut(usize, &Pack, usize),
 ) -> LaneSums {
     match variant() {
         #[cfg(target_arch = "x86_64")]
@@ -143,7 +144,7 @@ unsafe fn lanes_avx512(
     facets: &FacetMesh,
     f: &LaneFrame,
     groups: Range<usize>,
-    slow: &mut dyn FnMut(usize),
+    slow: &mut dyn FnMut(usize, &Pack, usize),
 ) -> LaneSums {
     lanes::<true>(facets, f, groups, slow)
 }
@@ -154,7 +155,7 @@ unsafe fn lanes_avx2(
     facets: &FacetMesh,
     f: &LaneFrame,
     groups: Range<usize>,
-    slow: &mut dyn FnMut(usize),
+    slow: &mut dyn FnMut(usize, &Pack, usize),
 ) -> LaneSums {
     lanes::<true>(facets, f, groups, slow)
 }
@@ -178,7 +179,7 @@ fn lanes<const FUSED: bool>(
     facets: &FacetMesh,
     f: &LaneFrame,
     groups: Range<usize>,
-    slow: &mut dyn FnMut(usize),
+    slow: &mut dyn FnMut(usize, &Pack, usize),
 ) -> LaneSums {
     let h = &facets.hot;
     let [ux, uy, uz] = f.u;
@@ -191,6 +192,16 @@ fn lanes<const FUSED: bool>(
     let first = groups.start;
     let packs = &h.packs[(groups.start * PACKS_PER_GROUP).min(h.packs.len())
         ..(groups.end * PACKS_PER_GROUP).min(h.packs.len())];
+    // Per-lane sums over all groups visited (the compiler keeps them in
+    // vector registers).
+    let mut fx = [0.0; PACK];
+    let mut fy = [0.0; PACK];
+    let mut fz = [0.0; PACK];
+    let mut tx = [0.0; PACK];
+    let mut ty = [0.0; PACK];
+    let mut tz = [0.0; PACK];
+    let mut fast = [0.0; PACK];
+    let mut sub = [0.0; PACK];
     for (g, group) in packs.chunks(PACKS_PER_GROUP).enumerate() {
         let g = first + g;
         // A group of facets wholly above the surface adds exactly nothing.
@@ -202,16 +213,6 @@ fn lanes<const FUSED: bool>(
         if use_sums && depth - gr >= 0.0 && whole_group::<FUSED>(&h.sums[g], f, &mut total) {
             continue;
         }
-        // Per-lane sums of this group (the compiler keeps them in registers),
-        // and the lanes that need the slow path.
-        let mut fx = [0.0; PACK];
-        let mut fy = [0.0; PACK];
-        let mut fz = [0.0; PACK];
-        let mut tx = [0.0; PACK];
-        let mut ty = [0.0; PACK];
-        let mut tz = [0.0; PACK];
-        let mut fast = [0.0; PACK];
-        let mut sub = [0.0; PACK];
         // Bit j of slow_bits[k]: facet j of pack k needs the slow path.
         let mut slow_bits = [0u8; PACKS_PER_GROUP];
         for (p, bits) in group.iter().zip(slow_bits.iter_mut()) {
@@ -269,20 +270,21 @@ fn lanes<const FUSED: bool>(
                 .enumerate()
                 .fold(0u8, |b, (j, &s)| b | (u8::from(s) << j));
         }
-        for (t, a) in total
-            .iter_mut()
-            .zip([&fx, &fy, &fz, &tx, &ty, &tz, &fast, &sub])
-        {
-            *t += a.iter().sum::<f64>();
-        }
-        for (k, &bits) in slow_bits.iter().enumerate() {
+        for (k, (&bits, p)) in slow_bits.iter().zip(group).enumerate() {
             let mut bits = bits;
             while bits != 0 {
                 let j = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                recheck(h, f, (g * PACKS_PER_GROUP + k) * PACK + j, &mut total, slow);
+                let i = (g * PACKS_PER_GROUP + k) * PACK + j;
+                recheck(h, f, (i, p, j), &mut total, slow);
             }
         }
+    }
+    for (t, a) in total
+        .iter_mut()
+        .zip([&fx, &fy, &fz, &tx, &ty, &tz, &fast, &sub])
+    {
+        *t += a.iter().sum::<f64>();
     }
     LaneSums {
         force: Vector3::new(total[0], total[1], total[2]),
@@ -336,53 +338,60 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
 /// A facet the lane test could not settle (its bounding radius straddles the
 /// surface or the leading line): tested again with its vertex spread, which
 /// is much tighter for slivers; what that settles is summed here as the lanes
-/// would, the rest goes to the exact slow path.
+/// would, the rest goes to the exact slow path. Facet `i` is lane `j` of pack
+/// `p` (just streamed, so in cache).
 #[inline(always)]
-fn recheck(h: &Hot, f: &LaneFrame, i: usize, total: &mut [f64; 9], slow: &mut dyn FnMut(usize)) {
+fn recheck(
+    h: &Hot,
+    f: &LaneFrame,
+    (i, p, j): (usize, &Pack, usize),
+    total: &mut [f64; 9],
+    slow: &mut dyn FnMut(usize, &Pack, usize),
+) {
     let [ux, uy, uz] = f.u;
     let [wx, wy, wz] = f.w;
+    let [exx, eyy, ezz, exy, exz, eyz] = h.spread[i];
     let spread = |a: [f64; 3]| {
         let [x, y, z] = a;
-        h.exx[i] * x * x
-            + h.eyy[i] * y * y
-            + h.ezz[i] * z * z
-            + 2.0 * (h.exy[i] * x * y + h.exz[i] * x * z + h.eyz[i] * y * z)
+        exx * x * x + eyy * y * y + ezz * z * z + 2.0 * (exy * x * y + exz * x * z + eyz * y * z)
     };
-    let zc = f.h0 - (ux * h.cx[i] + uy * h.cy[i] + uz * h.cz[i]);
+    let zc = f.h0 - (ux * p.c[0][j] + uy * p.c[1][j] + uz * p.c[2][j]);
     let depth2 = spread(f.u);
     if zc <= 0.0 && zc * zc >= depth2 {
         return; // wholly above the surface
     }
     if !(zc >= 0.0 && zc * zc >= depth2) {
-        slow(i); // straddles the surface
+        slow(i, p, j); // straddles the surface
         return;
     }
-    let (nx, ny, nz) = (h.nx[i], h.ny[i], h.nz[i]);
-    let sc = nx * f.v[0] + ny * f.v[1] + nz * f.v[2] + h.mx[i] * wx + h.my[i] * wy + h.mz[i] * wz;
+    let (nx, ny, nz) = (p.n[0][j], p.n[1][j], p.n[2][j]);
+    let (mx, my, mz) = (p.m[0][j], p.m[1][j], p.m[2][j]);
+    let sc = nx * f.v[0] + ny * f.v[1] + nz * f.v[2] + mx * wx + my * wy + mz * wz;
     // The normal speed varies across the facet as d . (n x w).
     let ahead = sc - f.thr;
     let speed2 = spread([ny * wz - nz * wy, nz * wx - nx * wz, nx * wy - ny * wx]);
     let trailing = ahead <= 0.0 && ahead * ahead >= speed2;
     let leading = ahead > 0.0 && ahead * ahead > speed2;
     if !(trailing || leading) {
-        slow(i); // partly leading
+        slow(i, p, j); // partly leading
         return;
     }
     // Wholly submerged: counted here unless the lanes' radius test did.
-    if zc - h.radius[i] < 0.0 {
+    if zc - p.radius[j] < 0.0 {
         total[7] += 1.0;
     }
     if leading {
         // Wholly submerged and leading: the lanes' sum.
-        let wgt = h.area[i] * zc;
+        let wgt = p.area[j] * zc;
+        let q = &p.q;
         let corr: [f64; 3] =
-            std::array::from_fn(|c| ux * h.q[c][i] + uy * h.q[3 + c][i] + uz * h.q[6 + c][i]);
+            std::array::from_fn(|c| ux * q[c][j] + uy * q[3 + c][j] + uz * q[6 + c][j]);
         total[0] += wgt * nx;
         total[1] += wgt * ny;
         total[2] += wgt * nz;
-        total[3] += wgt * h.mx[i] - corr[0];
-        total[4] += wgt * h.my[i] - corr[1];
-        total[5] += wgt * h.mz[i] - corr[2];
+        total[3] += wgt * mx - corr[0];
+        total[4] += wgt * my - corr[1];
+        total[5] += wgt * mz - corr[2];
         total[6] += 1.0;
     }
 }

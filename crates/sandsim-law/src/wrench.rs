@@ -34,7 +34,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::facets::{FacetMesh, GROUP};
+use crate::facets::{FacetMesh, Pack, GROUP};
 use crate::kernel::{normal_law_lanes, LaneFrame};
 use crate::medium::{Effect, Law, Medium};
 
@@ -457,16 +457,16 @@ fn normal_law_groups(
         w_norm: frame.w_norm,
         thr: frame.tol,
     };
-    let h = &facets.hot;
-    let mut slow = |i: usize| {
-        let n = Vector3::new(h.nx[i], h.ny[i], h.nz[i]);
+    // Facet i, lane j of pack p (read from the pack, which is in cache).
+    let mut slow = |i: usize, p: &Pack, j: usize| {
+        let n = Vector3::new(p.n[0][j], p.n[1][j], p.n[2][j]);
         let tri = facet_triangle(facets, frame, i, &n);
         if tri.iter().all(|t| t.z <= 0.0) {
             return; // wholly above the surface after all
         }
-        let c = Vector3::new(h.cx[i], h.cy[i], h.cz[i]);
+        let c = Vector3::new(p.c[0][j], p.c[1][j], p.c[2][j]);
         let zc = frame.depth(&c);
-        if zc - h.radius[i] < 0.0 {
+        if zc - p.radius[j] < 0.0 {
             band_submerged += 1; // not counted by the lanes as wholly submerged
         }
         if tri.iter().all(|t| t.s <= frame.tol) {
@@ -482,7 +482,7 @@ fn normal_law_groups(
         }
         let m = if tri.iter().all(|t| t.s > frame.tol) {
             // Only the free surface cuts it: closed form.
-            surface_clip_moments(&tri, h.area[i])
+            surface_clip_moments(&tri, p.area[j])
         } else {
             let count = clip_region(&tri, frame.tol, &mut poly);
             if count < 3 {
@@ -623,7 +623,7 @@ fn clip(poly: &[PVtx], out: &mut [PVtx; 8], key: fn(&PVtx) -> f64, thr: f64) -> 
 fn facet_triangle(facets: &FacetMesh, frame: &Frame, i: usize, n: &Vector3<f64>) -> [PVtx; 3] {
     let translating = frame.w == Vector3::zeros();
     let s0 = n.dot(&frame.v);
-    facets.corners[i].map(|q| PVtx {
+    let vertex = |q: &Point3<f64>| PVtx {
         p: q.coords,
         z: frame.depth(&q.coords),
         s: if translating {
@@ -631,7 +631,9 @@ fn facet_triangle(facets: &FacetMesh, frame: &Frame, i: usize, n: &Vector3<f64>)
         } else {
             n.dot(&frame.velocity(&q.coords))
         },
-    })
+    };
+    let [a, b, c] = &facets.corners[i];
+    [vertex(a), vertex(b), vertex(c)]
 }
 
 /// The submerged part of facet `i` where the normal speed exceeds `thr`
@@ -684,10 +686,11 @@ fn whole_facet_moments(
     let h = &facets.hot;
     let u = &frame.u;
     let a = h.area[i];
+    let [jxx, jyy, jzz, jxy, jxz, jyz] = h.j[i];
     let ju = Vector3::new(
-        h.jxx[i] * u.x + h.jxy[i] * u.y + h.jxz[i] * u.z,
-        h.jxy[i] * u.x + h.jyy[i] * u.y + h.jyz[i] * u.z,
-        h.jxz[i] * u.x + h.jyz[i] * u.y + h.jzz[i] * u.z,
+        jxx * u.x + jxy * u.y + jxz * u.z,
+        jxy * u.x + jyy * u.y + jyz * u.z,
+        jxz * u.x + jyz * u.y + jzz * u.z,
     );
     DepthMoments {
         z: a * zc,
