@@ -73,6 +73,9 @@ pub(crate) struct Hot {
     /// The same runs' sums and bounds, for groups wholly submerged and wholly
     /// leading (summed in closed form) or wholly trailing (no force).
     pub sums: Vec<GroupSums>,
+    /// Bounding sphere `[x, y, z, r]` (m) of each pack's facets (as `groups`):
+    /// a pack wholly above the surface is skipped.
+    pub pack_spheres: Vec<[f64; 4]>,
     /// The lane loop's copy of the data above, [`PACK`] facets per pack
     /// (the last one padded with inert facets: zero area, normal and radius).
     pub packs: Vec<Pack>,
@@ -175,14 +178,17 @@ impl GroupSums {
 }
 
 /// Orders `items` (a key and a facet index) into runs of [`GROUP`] that are
-/// compact in the key: recursive bisection at the median of the widest key
-/// coordinate, every left part a whole number of groups (so only the last run
-/// can be short). The key is the centroid and the normal times half the body's
-/// diagonal, so that a run holds neighbouring facets that face one way.
+/// compact in the key, and each run into packs of [`PACK`] compact in the key:
+/// recursive bisection at the median of the widest key coordinate, every left
+/// part a whole number of groups (of packs, within a group), so that only the
+/// last group and pack can be short. The key is the centroid and the normal
+/// times half the body's diagonal, so that a run holds neighbouring facets
+/// that face one way.
 fn patch_order(items: &mut [([f64; 6], usize)]) {
-    if items.len() <= GROUP {
+    if items.len() <= PACK {
         return;
     }
+    let unit = if items.len() > GROUP { GROUP } else { PACK };
     let (mut lo, mut hi) = ([f64::INFINITY; 6], [f64::NEG_INFINITY; 6]);
     for (key, _) in items.iter() {
         for d in 0..6 {
@@ -193,8 +199,8 @@ fn patch_order(items: &mut [([f64; 6], usize)]) {
     let axis = (0..6)
         .max_by(|&a, &b| (hi[a] - lo[a]).total_cmp(&(hi[b] - lo[b])))
         .unwrap_or(0);
-    // At least one group on each side: 0 < left < len.
-    let left = items.len().div_ceil(GROUP) / 2 * GROUP;
+    // At least one unit on each side: 0 < left < len.
+    let left = items.len().div_ceil(unit) / 2 * unit;
     items.select_nth_unstable_by(left, |a, b| a.0[axis].total_cmp(&b.0[axis]));
     let (l, r) = items.split_at_mut(left);
     patch_order(l);
@@ -320,21 +326,25 @@ impl FacetMesh {
             total_area += area;
         }
         debug_assert!(skipped <= report.kept_degenerate);
+        // A sphere about the mean centroid that holds every facet's sphere.
+        let sphere = |start: usize, len: usize| {
+            let end = (start + len).min(hot.area.len());
+            let count = (end - start) as f64;
+            let c = (start..end).fold(Vector3::zeros(), |a, i| {
+                a + Vector3::new(hot.cx[i], hot.cy[i], hot.cz[i])
+            }) / count;
+            let r = (start..end)
+                .map(|i| (Vector3::new(hot.cx[i], hot.cy[i], hot.cz[i]) - c).norm() + hot.radius[i])
+                .fold(0.0, f64::max);
+            [c.x, c.y, c.z, r]
+        };
         hot.groups = (0..hot.area.len())
             .step_by(GROUP)
-            .map(|start| {
-                let end = (start + GROUP).min(hot.area.len());
-                let count = (end - start) as f64;
-                let c = (start..end).fold(Vector3::zeros(), |a, i| {
-                    a + Vector3::new(hot.cx[i], hot.cy[i], hot.cz[i])
-                }) / count;
-                let r = (start..end)
-                    .map(|i| {
-                        (Vector3::new(hot.cx[i], hot.cy[i], hot.cz[i]) - c).norm() + hot.radius[i]
-                    })
-                    .fold(0.0, f64::max);
-                [c.x, c.y, c.z, r]
-            })
+            .map(|start| sphere(start, GROUP))
+            .collect();
+        hot.pack_spheres = (0..hot.area.len())
+            .step_by(PACK)
+            .map(|start| sphere(start, PACK))
             .collect();
         hot.sums = (0..hot.area.len())
             .step_by(GROUP)

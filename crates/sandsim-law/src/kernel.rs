@@ -14,7 +14,8 @@ use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
-use crate::facets::{FacetMesh, GroupSums, Hot, Pack, GROUP, PACK};
+use crate::facets::{FacetMesh, GroupSums, Pack, GROUP, PACK};
+use crate::wrench::surface_clip_moments;
 
 /// The compiled variants of the lane loop.
 #[doc(hidden)]
@@ -102,6 +103,8 @@ pub(crate) struct LaneSums {
     pub submerged: usize,
     /// Facets summed by whole groups (counted in `fast` or `submerged` too).
     pub grouped: usize,
+    /// Facets clipped at the surface and summed here (not counted in `fast`).
+    pub clipped: usize,
 }
 
 /// Inputs of the lane loop, body frame.
@@ -187,8 +190,8 @@ fn lanes<const FUSED: bool>(
     let [wx, wy, wz] = f.w;
     let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
     let use_sums = GROUP_SUMS.load(Ordering::Relaxed);
-    // Sums: force (3), moment (3), fast, submerged, grouped facets.
-    let mut total = [0.0f64; 9];
+    // Sums: force (3), moment (3), fast, submerged, grouped, clipped facets.
+    let mut total = [0.0f64; 10];
     let first = groups.start;
     let packs = &h.packs[(groups.start * PACKS_PER_GROUP).min(h.packs.len())
         ..(groups.end * PACKS_PER_GROUP).min(h.packs.len())];
@@ -215,7 +218,13 @@ fn lanes<const FUSED: bool>(
         }
         // Bit j of slow_bits[k]: facet j of pack k needs the slow path.
         let mut slow_bits = [0u8; PACKS_PER_GROUP];
-        for (p, bits) in group.iter().zip(slow_bits.iter_mut()) {
+        let spheres = &h.pack_spheres[g * PACKS_PER_GROUP..];
+        for ((p, bits), sphere) in group.iter().zip(slow_bits.iter_mut()).zip(spheres) {
+            // A pack wholly above the surface adds exactly nothing.
+            let [px, py, pz, pr] = *sphere;
+            if h0 - madd::<FUSED>(ux, px, madd::<FUSED>(uy, py, uz * pz)) + pr < 0.0 {
+                continue;
+            }
             let mut ls = [false; PACK];
             let (cx, cy, cz) = (&p.c[0], &p.c[1], &p.c[2]);
             let (nx, ny, nz) = (&p.n[0], &p.n[1], &p.n[2]);
@@ -276,7 +285,7 @@ fn lanes<const FUSED: bool>(
                 let j = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let i = (g * PACKS_PER_GROUP + k) * PACK + j;
-                recheck(h, f, (i, p, j), &mut total, slow);
+                recheck(facets, f, (i, p, j), &mut total, slow);
             }
         }
     }
@@ -292,6 +301,7 @@ fn lanes<const FUSED: bool>(
         fast: total[6] as usize,
         submerged: total[7] as usize,
         grouped: total[8] as usize,
+        clipped: total[9] as usize,
     }
 }
 
@@ -303,7 +313,7 @@ fn lanes<const FUSED: bool>(
 /// with |d| <= radius_i, so it lies within `|v| n_spread + |w| (m_spread + radius_max)`
 /// of the group's `n_mean . v + m_mean . w`: the lanes' own test, bounded.
 #[inline(always)]
-fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 9]) -> bool {
+fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 10]) -> bool {
     let [ux, uy, uz] = f.u;
     let dot = |a: &[f64; 3], b: &[f64; 3]| {
         madd::<FUSED>(a[0], b[0], madd::<FUSED>(a[1], b[1], a[2] * b[2]))
@@ -342,15 +352,15 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
 /// `p` (just streamed, so in cache).
 #[inline(always)]
 fn recheck(
-    h: &Hot,
+    facets: &FacetMesh,
     f: &LaneFrame,
     (i, p, j): (usize, &Pack, usize),
-    total: &mut [f64; 9],
+    total: &mut [f64; 10],
     slow: &mut dyn FnMut(usize, &Pack, usize),
 ) {
     let [ux, uy, uz] = f.u;
     let [wx, wy, wz] = f.w;
-    let [exx, eyy, ezz, exy, exz, eyz] = h.spread[i];
+    let [exx, eyy, ezz, exy, exz, eyz] = facets.hot.spread[i];
     let spread = |a: [f64; 3]| {
         let [x, y, z] = a;
         exx * x * x + eyy * y * y + ezz * z * z + 2.0 * (exy * x * y + exz * x * z + eyz * y * z)
@@ -360,10 +370,6 @@ fn recheck(
     if zc <= 0.0 && zc * zc >= depth2 {
         return; // wholly above the surface
     }
-    if !(zc >= 0.0 && zc * zc >= depth2) {
-        slow(i, p, j); // straddles the surface
-        return;
-    }
     let (nx, ny, nz) = (p.n[0][j], p.n[1][j], p.n[2][j]);
     let (mx, my, mz) = (p.m[0][j], p.m[1][j], p.m[2][j]);
     let sc = nx * f.v[0] + ny * f.v[1] + nz * f.v[2] + mx * wx + my * wy + mz * wz;
@@ -372,6 +378,38 @@ fn recheck(
     let speed2 = spread([ny * wz - nz * wy, nz * wx - nx * wz, nx * wy - ny * wx]);
     let trailing = ahead <= 0.0 && ahead * ahead >= speed2;
     let leading = ahead > 0.0 && ahead * ahead > speed2;
+    if !(zc >= 0.0 && zc * zc >= depth2) {
+        // Straddles the surface (as far as the spread tells).
+        if !leading {
+            slow(i, p, j);
+            return;
+        }
+        // Wholly leading: the surface alone cuts it, in closed form.
+        let corners = facets.corners[i].map(|q| q.coords);
+        let z = corners.map(|q| f.h0 - (ux * q.x + uy * q.y + uz * q.z));
+        if z.iter().all(|&z| z <= 0.0) {
+            return; // wholly above the surface after all
+        }
+        let (z_int, zr) = surface_clip_moments(&corners, &z, p.area[j]);
+        // integral z (r x n) dA = (integral z r dA) x n
+        total[0] += z_int * nx;
+        total[1] += z_int * ny;
+        total[2] += z_int * nz;
+        total[3] += zr.y * nz - zr.z * ny;
+        total[4] += zr.z * nx - zr.x * nz;
+        total[5] += zr.x * ny - zr.y * nx;
+        // Submerged: counted here unless the lanes' radius test did; used,
+        // and either clipped or whole after all.
+        if zc - p.radius[j] < 0.0 {
+            total[7] += 1.0;
+        }
+        if z.iter().all(|&z| z >= 0.0) {
+            total[6] += 1.0;
+        } else {
+            total[9] += 1.0;
+        }
+        return;
+    }
     if !(trailing || leading) {
         slow(i, p, j); // partly leading
         return;

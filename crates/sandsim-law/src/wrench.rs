@@ -480,16 +480,20 @@ fn normal_law_groups(
             exact_slow += 1;
             return;
         }
-        let m = if tri.iter().all(|t| t.s > frame.tol) {
+        if tri.iter().all(|t| t.s > frame.tol) {
             // Only the free surface cuts it: closed form.
-            surface_clip_moments(&tri, p.area[j])
-        } else {
-            let count = clip_region(&tri, frame.tol, &mut poly);
-            if count < 3 {
-                return;
-            }
-            polygon_moments(&poly[..count], &n)
-        };
+            let corners = [tri[0].p, tri[1].p, tri[2].p];
+            let (z, zr) = surface_clip_moments(&corners, &tri.map(|t| t.z), p.area[j]);
+            force -= n * (k * z);
+            torque -= zr.cross(&n) * k;
+            clipped += 1;
+            return;
+        }
+        let count = clip_region(&tri, frame.tol, &mut poly);
+        if count < 3 {
+            return;
+        }
+        let m = polygon_moments(&poly[..count], &n);
         if m.area > 0.0 {
             force -= n * (k * m.z);
             torque -= m.zr.cross(&n) * k;
@@ -502,8 +506,8 @@ fn normal_law_groups(
     (
         force,
         torque,
-        sums.fast + exact_slow + clipped,
-        clipped,
+        sums.fast + exact_slow + clipped + sums.clipped,
+        clipped + sums.clipped,
         sums.submerged + band_submerged,
         sums.grouped,
     )
@@ -700,64 +704,52 @@ fn whole_facet_moments(
     }
 }
 
-/// Depth moments of the submerged part of a triangle of area `area` (m^2) cut by
-/// the free surface only: one corner below gives a small triangle; two below give
-/// the whole triangle minus the emerged tip (whose depth integrals are negative).
-fn surface_clip_moments(tri: &[PVtx; 3], area: f64) -> DepthMoments {
-    let below = tri.iter().filter(|t| t.z > 0.0).count();
-    let full = |tri: &[PVtx; 3]| {
-        let zc = (tri[0].z + tri[1].z + tri[2].z) / 3.0;
-        let rc = (tri[0].p + tri[1].p + tri[2].p) / 3.0;
-        DepthMoments {
-            z: area * zc,
-            zr: (tri[0].p * tri[0].z + tri[1].p * tri[1].z + tri[2].p * tri[2].z + rc * (9.0 * zc))
-                * (area / 12.0),
-            area,
-            ar: rc * area,
-        }
+/// Depth moments `(integral z dA, integral z r dA)` (m^3, m^4) of the
+/// submerged part of a triangle with corners `p` (m) at depths `z` (m) and
+/// area `area` (m^2), cut by the free surface only: one corner below gives a
+/// small triangle; two below give the whole triangle minus the emerged tip
+/// (whose depth integrals are negative).
+#[inline]
+pub(crate) fn surface_clip_moments(
+    p: &[Vector3<f64>; 3],
+    z: &[f64; 3],
+    area: f64,
+) -> (f64, Vector3<f64>) {
+    const NEXT: [usize; 3] = [1, 2, 0];
+    const LAST: [usize; 3] = [2, 0, 1];
+    let below = [z[0] > 0.0, z[1] > 0.0, z[2] > 0.0];
+    // Whole triangle: A z_c and A/12 (sum z_i p_i + 9 z_c r_c), 9 z_c r_c = (sum z)(sum p).
+    let whole = || {
+        let z_sum = z[0] + z[1] + z[2];
+        let zr = p[0] * z[0] + p[1] * z[1] + p[2] * z[2] + (p[0] + p[1] + p[2]) * z_sum;
+        (area * z_sum / 3.0, zr * (area / 12.0))
     };
-    // The corner on its own side of the surface, and the other two.
-    let lone = |pick: &dyn Fn(&PVtx) -> bool| {
-        let k = (0..3).find(|&k| pick(&tri[k])).unwrap_or(0);
-        (tri[k], tri[(k + 1) % 3], tri[(k + 2) % 3])
-    };
-    // Triangle (a, q1, q2) with depths (a.z, 0, 0), q_i where the edges from a cross the surface.
-    let corner = |a: PVtx, b: PVtx, c: PVtx| {
-        let tb = a.z / (a.z - b.z);
-        let tc = a.z / (a.z - c.z);
-        let qb = a.p + (b.p - a.p) * tb;
-        let qc = a.p + (c.p - a.p) * tc;
-        let sub_area = area * tb * tc;
-        DepthMoments {
-            z: sub_area * a.z / 3.0,
-            zr: (a.p * 2.0 + qb + qc) * (sub_area * a.z / 12.0),
-            area: sub_area,
-            ar: (a.p + qb + qc) * (sub_area / 3.0),
-        }
+    // Triangle (a, q_b, q_c) with depths (z_a, 0, 0), q where the edges from
+    // corner k (alone on its side) cross the surface.
+    let corner = |k: usize| {
+        let (a, b, c) = (k, NEXT[k], LAST[k]);
+        let tb = z[a] / (z[a] - z[b]);
+        let tc = z[a] / (z[a] - z[c]);
+        let qb = p[a] + (p[b] - p[a]) * tb;
+        let qc = p[a] + (p[c] - p[a]) * tc;
+        let z_area = area * tb * tc * z[a];
+        (z_area / 3.0, (p[a] * 2.0 + qb + qc) * (z_area / 12.0))
     };
     match below {
-        3 => full(tri),
-        1 => {
-            let (a, b, c) = lone(&|t: &PVtx| t.z > 0.0);
-            corner(a, b, c)
-        }
-        2 => {
-            let (e, b, c) = lone(&|t: &PVtx| t.z <= 0.0);
-            let whole = full(tri);
-            let tip = corner(e, b, c);
-            DepthMoments {
-                z: whole.z - tip.z,
-                zr: whole.zr - tip.zr,
-                area: whole.area - tip.area,
-                ar: whole.ar - tip.ar,
+        [true, true, true] => whole(),
+        [false, false, false] => (0.0, Vector3::zeros()),
+        _ => {
+            let count = below.iter().filter(|&&b| b).count();
+            // The corner alone on its side.
+            let k = (0..3).find(|&k| below[k] == (count == 1)).unwrap_or(0);
+            if count == 1 {
+                corner(k)
+            } else {
+                let (z, zr) = whole();
+                let (tip_z, tip_zr) = corner(k);
+                (z - tip_z, zr - tip_zr)
             }
         }
-        _ => DepthMoments {
-            z: 0.0,
-            zr: Vector3::zeros(),
-            area: 0.0,
-            ar: Vector3::zeros(),
-        },
     }
 }
 
