@@ -385,8 +385,10 @@ fn recheck(
             return;
         }
         // Wholly leading: the surface alone cuts it, in closed form.
-        let corners = facets.corners[i].map(|q| q.coords);
-        let z = corners.map(|q| f.h0 - (ux * q.x + uy * q.y + uz * q.z));
+        let [a, b, c] = &facets.corners[i];
+        let corners = [a.coords, b.coords, c.coords];
+        let depth = |q: &Vector3<f64>| f.h0 - (ux * q.x + uy * q.y + uz * q.z);
+        let z = [depth(&corners[0]), depth(&corners[1]), depth(&corners[2])];
         if z.iter().all(|&z| z <= 0.0) {
             return; // wholly above the surface after all
         }

@@ -420,19 +420,58 @@ fn kernel_section(quick: bool, python: Option<&Path>, out: &Path) -> Result<Kern
         Isometry3::translation(0.0, 0.0, -0.2),
         Vector3::new(0.0, 0.0, -0.1),
     );
-    let t_half = seconds_per_call(budget, || {
-        black_box(evaluate(&medium, &body, black_box(&half)));
-    });
-    let t_buried = seconds_per_call(budget, || {
-        black_box(evaluate(&medium, &body, black_box(&buried)));
-    });
+    // Tilted, descending obliquely and spinning: the leading line crosses the
+    // body and every facet's lead test depends on the rotation.
+    let spinning = BodyState {
+        world_from_body: Isometry3::new(Vector3::zeros(), Vector3::new(0.3, 0.2, 0.0)),
+        linear_velocity: Vector3::new(0.05, 0.0, -0.1),
+        angular_velocity: Vector3::new(0.0, 2.0, 1.0),
+    };
     let mut text = format!(
-        "kernel, {n}-facet sphere, one core: half submerged {:.1} us = {:.2e} facets/s; buried {:.1} us = {:.2e} facets/s\n",
-        t_half * 1e6,
-        n as f64 / t_half,
-        t_buried * 1e6,
-        n as f64 / t_buried
+        "kernel, {n}-facet sphere, one core (facets per second = {n} / time per evaluation):
+"
     );
+    let mut cases = serde_json::Map::new();
+    let mut t_half = f64::NAN;
+    for (name, state) in [
+        ("half_submerged", &half),
+        ("buried", &buried),
+        ("tilted_spinning", &spinning),
+    ] {
+        let stats = evaluate(&medium, &body, state).stats;
+        let time = |groups: bool| {
+            sandsim_law::force_group_sums(groups);
+            let t = seconds_per_call(budget, || {
+                black_box(evaluate(&medium, &body, black_box(state)));
+            });
+            sandsim_law::force_group_sums(true);
+            t
+        };
+        let (t_kernel, t_lanes) = (time(true), time(false));
+        if name == "half_submerged" {
+            t_half = t_kernel;
+        }
+        text += &format!(
+            "  {}: {:.1} us = {:.2e} facets/s ({:.0} % of the facets summed by whole groups, {} clipped); the lane loop alone (every facet visited) {:.1} us = {:.2e} facets/s\n",
+            name.replace('_', " "),
+            t_kernel * 1e6,
+            n as f64 / t_kernel,
+            100.0 * stats.grouped_facets as f64 / n as f64,
+            stats.clipped_facets,
+            t_lanes * 1e6,
+            n as f64 / t_lanes
+        );
+        cases.insert(
+            name.to_string(),
+            json!({
+                "seconds_per_evaluation": t_kernel,
+                "facets_per_second": n as f64 / t_kernel,
+                "grouped_facets": stats.grouped_facets,
+                "clipped_facets": stats.clipped_facets,
+                "lane_loop_alone": {"seconds_per_evaluation": t_lanes, "facets_per_second": n as f64 / t_lanes},
+            }),
+        );
+    }
     let numpy = numpy_reference(&medium, &body, &half, python, out, quick);
     let numpy_json = match &numpy {
         Ok(np) => {
@@ -462,8 +501,7 @@ fn kernel_section(quick: bool, python: Option<&Path>, out: &Path) -> Result<Kern
     Ok(KernelFigures {
         json: json!({
             "facets": n,
-            "half_submerged": {"seconds_per_evaluation": t_half, "facets_per_second": n as f64 / t_half},
-            "buried": {"seconds_per_evaluation": t_buried, "facets_per_second": n as f64 / t_buried},
+            "cases": cases,
             "numpy_reference": numpy_json,
             "parallel": parallel,
         }),
