@@ -60,12 +60,6 @@ pub(crate) struct Hot {
     /// Q_k = (J e_k) x n for k = x, y, z, m^4: `q[3 k + c]` is component c of Q_k,
     /// so that `(J u) x n = sum_k u_k Q_k`.
     pub q: [Vec<f64>; 9],
-    /// Vertex spread E = sum over the vertices of d d^T (d = vertex - centroid),
-    /// m^2 (xx, yy, zz, xy, xz, yz): along any unit direction a, every vertex
-    /// lies within sqrt(a^T E a) of the centroid. Tighter than `radius` for
-    /// slivers, which the kernel then keeps on its fast path. One record per
-    /// facet (read only for the few facets the lanes cannot settle).
-    pub spread: Vec<[f64; 6]>,
     /// Bounding sphere `[x, y, z, r]` (m) of each run of [`GROUP`] consecutive
     /// facets (a patch, see [`patch_order`]): a run wholly above the surface is
     /// skipped by the kernel. It contains every facet's sphere of `radius`.
@@ -233,7 +227,6 @@ impl FacetMesh {
             v.reserve_exact(n);
         }
         hot.j.reserve_exact(n);
-        hot.spread.reserve_exact(n);
         let mut corners = Vec::with_capacity(n);
         let mut skipped = 0usize;
         let mut volume = 0.0;
@@ -316,9 +309,6 @@ impl FacetMesh {
                     hot.q[3 * k + comp].push(qk[comp]);
                 }
             }
-            let e = |a: usize, b: usize| d[0][a] * d[0][b] + d[1][a] * d[1][b] + d[2][a] * d[2][b];
-            hot.spread
-                .push([e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)]);
             hot.j
                 .push([j(0, 0), j(1, 1), j(2, 2), j(0, 1), j(0, 2), j(1, 2)]);
             corners.push(p);

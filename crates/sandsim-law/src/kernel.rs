@@ -345,12 +345,16 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
     true
 }
 
-/// A facet the lane test could not settle (its bounding radius straddles the
-/// surface or the leading line): tested again with its vertex spread, which
-/// is much tighter for slivers; what that settles is summed here as the lanes
-/// would, the rest goes to the exact slow path. Facet `i` is lane `j` of pack
-/// `p` (just streamed, so in cache).
-#[inline(always)]
+/// A facet the lane test could not settle (its bounding sphere straddles the
+/// surface or the leading line): tested exactly at its corners (depth and
+/// normal speed are linear over it, so their extremes are at corners); what
+/// that settles is summed here as the lanes would (wholly submerged and
+/// leading), or clipped at the surface in closed form (wholly leading), and
+/// only a facet cut by the leading line goes to the slow path. Facet `i` is
+/// lane `j` of pack `p` (just streamed, so in cache).
+// Not inlined into the lane loop: compiled for the baseline, where the
+// compiler does not turn the pack reads into (slow) vector gathers.
+#[inline(never)]
 fn recheck(
     facets: &FacetMesh,
     f: &LaneFrame,
@@ -359,39 +363,40 @@ fn recheck(
     slow: &mut dyn FnMut(usize, &Pack, usize),
 ) {
     let [ux, uy, uz] = f.u;
+    let [vx, vy, vz] = f.v;
     let [wx, wy, wz] = f.w;
-    let [exx, eyy, ezz, exy, exz, eyz] = facets.hot.spread[i];
-    let spread = |a: [f64; 3]| {
-        let [x, y, z] = a;
-        exx * x * x + eyy * y * y + ezz * z * z + 2.0 * (exy * x * y + exz * x * z + eyz * y * z)
-    };
-    let zc = f.h0 - (ux * p.c[0][j] + uy * p.c[1][j] + uz * p.c[2][j]);
-    let depth2 = spread(f.u);
-    if zc <= 0.0 && zc * zc >= depth2 {
+    let (nx, ny, nz) = (p.n[0][j], p.n[1][j], p.n[2][j]);
+    let [a, b, c] = &facets.corners[i];
+    let corners = [a.coords, b.coords, c.coords];
+    let depth = |q: &Vector3<f64>| f.h0 - (ux * q.x + uy * q.y + uz * q.z);
+    let z = [depth(&corners[0]), depth(&corners[1]), depth(&corners[2])];
+    if z[0] <= 0.0 && z[1] <= 0.0 && z[2] <= 0.0 {
         return; // wholly above the surface
     }
-    let (nx, ny, nz) = (p.n[0][j], p.n[1][j], p.n[2][j]);
-    let (mx, my, mz) = (p.m[0][j], p.m[1][j], p.m[2][j]);
-    let sc = nx * f.v[0] + ny * f.v[1] + nz * f.v[2] + mx * wx + my * wy + mz * wz;
-    // The normal speed varies across the facet as d . (n x w).
-    let ahead = sc - f.thr;
-    let speed2 = spread([ny * wz - nz * wy, nz * wx - nx * wz, nx * wy - ny * wx]);
-    let trailing = ahead <= 0.0 && ahead * ahead >= speed2;
-    let leading = ahead > 0.0 && ahead * ahead > speed2;
-    if !(zc >= 0.0 && zc * zc >= depth2) {
-        // Straddles the surface (as far as the spread tells).
-        if !leading {
-            slow(i, p, j);
-            return;
-        }
-        // Wholly leading: the surface alone cuts it, in closed form.
-        let [a, b, c] = &facets.corners[i];
-        let corners = [a.coords, b.coords, c.coords];
-        let depth = |q: &Vector3<f64>| f.h0 - (ux * q.x + uy * q.y + uz * q.z);
-        let z = [depth(&corners[0]), depth(&corners[1]), depth(&corners[2])];
-        if z.iter().all(|&z| z <= 0.0) {
-            return; // wholly above the surface after all
-        }
+    // Normal speed n . (v + w x q) at a corner, less the neutral band.
+    let ahead = |q: &Vector3<f64>| {
+        nx * (vx + wy * q.z - wz * q.y)
+            + ny * (vy + wz * q.x - wx * q.z)
+            + nz * (vz + wx * q.y - wy * q.x)
+            - f.thr
+    };
+    let s = [ahead(&corners[0]), ahead(&corners[1]), ahead(&corners[2])];
+    let leading = s[0] > 0.0 && s[1] > 0.0 && s[2] > 0.0;
+    let trailing = s[0] <= 0.0 && s[1] <= 0.0 && s[2] <= 0.0;
+    if !(leading || trailing) {
+        slow(i, p, j); // partly leading
+        return;
+    }
+    // Some part submerged: counted here unless the lanes' radius test did.
+    let zc = f.h0 - (ux * p.c[0][j] + uy * p.c[1][j] + uz * p.c[2][j]);
+    if zc - p.radius[j] < 0.0 {
+        total[7] += 1.0;
+    }
+    if trailing {
+        return;
+    }
+    if !(z[0] >= 0.0 && z[1] >= 0.0 && z[2] >= 0.0) {
+        // Wholly leading, cut by the surface alone: in closed form.
         let (z_int, zr) = surface_clip_moments(&corners, &z, p.area[j]);
         // integral z (r x n) dA = (integral z r dA) x n
         total[0] += z_int * nx;
@@ -400,27 +405,11 @@ fn recheck(
         total[3] += zr.y * nz - zr.z * ny;
         total[4] += zr.z * nx - zr.x * nz;
         total[5] += zr.x * ny - zr.y * nx;
-        // Submerged: counted here unless the lanes' radius test did; used,
-        // and either clipped or whole after all.
-        if zc - p.radius[j] < 0.0 {
-            total[7] += 1.0;
-        }
-        if z.iter().all(|&z| z >= 0.0) {
-            total[6] += 1.0;
-        } else {
-            total[9] += 1.0;
-        }
+        total[9] += 1.0;
         return;
     }
-    if !(trailing || leading) {
-        slow(i, p, j); // partly leading
-        return;
-    }
-    // Wholly submerged: counted here unless the lanes' radius test did.
-    if zc - p.radius[j] < 0.0 {
-        total[7] += 1.0;
-    }
-    if leading {
+    let (mx, my, mz) = (p.m[0][j], p.m[1][j], p.m[2][j]);
+    {
         // Wholly submerged and leading: the lanes' sum.
         let wgt = p.area[j] * zc;
         let q = &p.q;
