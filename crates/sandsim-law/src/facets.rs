@@ -88,16 +88,12 @@ pub(crate) struct Pack {
     pub c: [[f64; PACK]; 3],
     /// Outward unit normal.
     pub n: [[f64; PACK]; 3],
-    /// c x n, m.
-    pub m: [[f64; PACK]; 3],
-    /// Area, m^2.
+    /// Area, m^2 (0 for padding).
     pub area: [f64; PACK],
     /// Largest distance from the centroid to a vertex, m.
     pub radius: [f64; PACK],
-    /// Q_k (see [`Hot::q`]), m^4.
-    pub q: [[f64; PACK]; 9],
-    /// 1 for a facet, 0 for padding.
-    pub valid: [f64; PACK],
+    /// Centroidal second moment of area (see [`Hot::j`]), m^4.
+    pub j: [[f64; PACK]; 6],
 }
 
 /// Facets per bounding group (a multiple of every lane width).
@@ -352,15 +348,11 @@ impl FacetMesh {
                     p.n[0][j] = hot.nx[i];
                     p.n[1][j] = hot.ny[i];
                     p.n[2][j] = hot.nz[i];
-                    p.m[0][j] = hot.mx[i];
-                    p.m[1][j] = hot.my[i];
-                    p.m[2][j] = hot.mz[i];
                     p.area[j] = hot.area[i];
                     p.radius[j] = hot.radius[i];
-                    for k in 0..9 {
-                        p.q[k][j] = hot.q[k][i];
+                    for k in 0..6 {
+                        p.j[k][j] = hot.j[i][k];
                     }
-                    p.valid[j] = 1.0;
                 }
                 p
             })

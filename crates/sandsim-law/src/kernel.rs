@@ -228,21 +228,25 @@ fn lanes<const FUSED: bool>(
             let mut ls = [false; PACK];
             let (cx, cy, cz) = (&p.c[0], &p.c[1], &p.c[2]);
             let (nx, ny, nz) = (&p.n[0], &p.n[1], &p.n[2]);
-            let (mx, my, mz) = (&p.m[0], &p.m[1], &p.m[2]);
-            let (area, rad, valid, q) = (&p.area, &p.radius, &p.valid, &p.q);
+            let (area, rad, jm) = (&p.area, &p.radius, &p.j);
             for j in 0..PACK {
-                let zc = h0 - madd::<FUSED>(ux, cx[j], madd::<FUSED>(uy, cy[j], uz * cz[j]));
+                let (cx, cy, cz, nx, ny, nz) = (cx[j], cy[j], cz[j], nx[j], ny[j], nz[j]);
+                let zc = h0 - madd::<FUSED>(ux, cx, madd::<FUSED>(uy, cy, uz * cz));
                 let r = rad[j];
+                // m = c x n
+                let mx = madd::<FUSED>(cy, nz, -(cz * ny));
+                let my = madd::<FUSED>(cz, nx, -(cx * nz));
+                let mz = madd::<FUSED>(cx, ny, -(cy * nx));
                 let sc = madd::<FUSED>(
-                    nx[j],
+                    nx,
                     vx,
                     madd::<FUSED>(
-                        ny[j],
+                        ny,
                         vy,
                         madd::<FUSED>(
-                            nz[j],
+                            nz,
                             vz,
-                            madd::<FUSED>(mx[j], wx, madd::<FUSED>(my[j], wy, mz[j] * wz)),
+                            madd::<FUSED>(mx, wx, madd::<FUSED>(my, wy, mz * wz)),
                         ),
                     ),
                 );
@@ -256,23 +260,29 @@ fn lanes<const FUSED: bool>(
                 let one = if is_fast { 1.0 } else { 0.0 };
                 // The state was checked finite, so 0 * (finite) is an exact 0.
                 let wgt = one * area[j] * zc;
-                // (J u) x n = sum_k u_k Q_k
-                let cxn = madd::<FUSED>(ux, q[0][j], madd::<FUSED>(uy, q[3][j], uz * q[6][j]));
-                let cyn = madd::<FUSED>(ux, q[1][j], madd::<FUSED>(uy, q[4][j], uz * q[7][j]));
-                let czn = madd::<FUSED>(ux, q[2][j], madd::<FUSED>(uy, q[5][j], uz * q[8][j]));
-                fx[j] = madd::<FUSED>(wgt, nx[j], fx[j]);
-                fy[j] = madd::<FUSED>(wgt, ny[j], fy[j]);
-                fz[j] = madd::<FUSED>(wgt, nz[j], fz[j]);
+                // (J u) x n, J symmetric (xx, yy, zz, xy, xz, yz)
+                let (jxx, jyy, jzz, jxy, jxz, jyz) =
+                    (jm[0][j], jm[1][j], jm[2][j], jm[3][j], jm[4][j], jm[5][j]);
+                let jux = madd::<FUSED>(jxx, ux, madd::<FUSED>(jxy, uy, jxz * uz));
+                let juy = madd::<FUSED>(jxy, ux, madd::<FUSED>(jyy, uy, jyz * uz));
+                let juz = madd::<FUSED>(jxz, ux, madd::<FUSED>(jyz, uy, jzz * uz));
+                let cxn = madd::<FUSED>(juy, nz, -(juz * ny));
+                let cyn = madd::<FUSED>(juz, nx, -(jux * nz));
+                let czn = madd::<FUSED>(jux, ny, -(juy * nx));
+                fx[j] = madd::<FUSED>(wgt, nx, fx[j]);
+                fy[j] = madd::<FUSED>(wgt, ny, fy[j]);
+                fz[j] = madd::<FUSED>(wgt, nz, fz[j]);
                 let (cxn, cyn, czn) = if is_fast {
                     (cxn, cyn, czn)
                 } else {
                     (0.0, 0.0, 0.0)
                 };
-                tx[j] = madd::<FUSED>(wgt, mx[j], tx[j] - cxn);
-                ty[j] = madd::<FUSED>(wgt, my[j], ty[j] - cyn);
-                tz[j] = madd::<FUSED>(wgt, mz[j], tz[j] - czn);
+                tx[j] = madd::<FUSED>(wgt, mx, tx[j] - cxn);
+                ty[j] = madd::<FUSED>(wgt, my, ty[j] - cyn);
+                tz[j] = madd::<FUSED>(wgt, mz, tz[j] - czn);
                 fast[j] += one;
-                sub[j] += if full { valid[j] } else { 0.0 };
+                // Padding facets have zero area.
+                sub[j] += if full & (area[j] > 0.0) { 1.0 } else { 0.0 };
             }
             *bits = ls
                 .iter()
@@ -408,19 +418,24 @@ fn recheck(
         total[9] += 1.0;
         return;
     }
-    let (mx, my, mz) = (p.m[0][j], p.m[1][j], p.m[2][j]);
     {
-        // Wholly submerged and leading: the lanes' sum.
+        // Wholly submerged and leading: the lanes' sum, integral z r dA = A z_c c - J u.
         let wgt = p.area[j] * zc;
-        let q = &p.q;
-        let corr: [f64; 3] =
-            std::array::from_fn(|c| ux * q[c][j] + uy * q[3 + c][j] + uz * q[6 + c][j]);
+        let c = Vector3::new(p.c[0][j], p.c[1][j], p.c[2][j]);
+        let n = Vector3::new(nx, ny, nz);
+        let [jxx, jyy, jzz, jxy, jxz, jyz] = std::array::from_fn(|k| p.j[k][j]);
+        let ju = Vector3::new(
+            jxx * ux + jxy * uy + jxz * uz,
+            jxy * ux + jyy * uy + jyz * uz,
+            jxz * ux + jyz * uy + jzz * uz,
+        );
+        let moment = (c * wgt - ju).cross(&n);
         total[0] += wgt * nx;
         total[1] += wgt * ny;
         total[2] += wgt * nz;
-        total[3] += wgt * mx - corr[0];
-        total[4] += wgt * my - corr[1];
-        total[5] += wgt * mz - corr[2];
+        total[3] += moment.x;
+        total[4] += moment.y;
+        total[5] += moment.z;
         total[6] += 1.0;
     }
 }
