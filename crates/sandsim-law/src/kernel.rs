@@ -228,15 +228,21 @@ fn lanes<const FUSED: bool>(
             let mut ls = [false; PACK];
             let (cx, cy, cz) = (&p.c[0], &p.c[1], &p.c[2]);
             let (nx, ny, nz) = (&p.n[0], &p.n[1], &p.n[2]);
-            let (area, rad, jm) = (&p.area, &p.radius, &p.j);
+            let (area, rad) = (&p.area, &p.radius);
+            // First the classification, from the centroids, normals and radii;
+            // the second moments are read only for a pack with a fast facet.
+            let mut zc = [0.0; PACK];
+            let mut one = [0.0; PACK];
+            let mut m = [[0.0; PACK]; 3];
             for j in 0..PACK {
                 let (cx, cy, cz, nx, ny, nz) = (cx[j], cy[j], cz[j], nx[j], ny[j], nz[j]);
-                let zc = h0 - madd::<FUSED>(ux, cx, madd::<FUSED>(uy, cy, uz * cz));
+                zc[j] = h0 - madd::<FUSED>(ux, cx, madd::<FUSED>(uy, cy, uz * cz));
                 let r = rad[j];
                 // m = c x n
                 let mx = madd::<FUSED>(cy, nz, -(cz * ny));
                 let my = madd::<FUSED>(cz, nx, -(cx * nz));
                 let mz = madd::<FUSED>(cx, ny, -(cy * nx));
+                (m[0][j], m[1][j], m[2][j]) = (mx, my, mz);
                 let sc = madd::<FUSED>(
                     nx,
                     vx,
@@ -251,38 +257,44 @@ fn lanes<const FUSED: bool>(
                     ),
                 );
                 let spread = wn * r;
-                let full = zc - r >= 0.0;
-                let emerged = zc + r <= 0.0;
+                let full = zc[j] - r >= 0.0;
+                let emerged = zc[j] + r <= 0.0;
                 let lead = sc - spread > thr;
                 let trail = sc + spread <= thr;
-                let is_fast = full & lead;
                 ls[j] = !(emerged | (full & (lead | trail)));
-                let one = if is_fast { 1.0 } else { 0.0 };
-                // The state was checked finite, so 0 * (finite) is an exact 0.
-                let wgt = one * area[j] * zc;
-                // (J u) x n, J symmetric (xx, yy, zz, xy, xz, yz)
-                let (jxx, jyy, jzz, jxy, jxz, jyz) =
-                    (jm[0][j], jm[1][j], jm[2][j], jm[3][j], jm[4][j], jm[5][j]);
-                let jux = madd::<FUSED>(jxx, ux, madd::<FUSED>(jxy, uy, jxz * uz));
-                let juy = madd::<FUSED>(jxy, ux, madd::<FUSED>(jyy, uy, jyz * uz));
-                let juz = madd::<FUSED>(jxz, ux, madd::<FUSED>(jyz, uy, jzz * uz));
-                let cxn = madd::<FUSED>(juy, nz, -(juz * ny));
-                let cyn = madd::<FUSED>(juz, nx, -(jux * nz));
-                let czn = madd::<FUSED>(jux, ny, -(juy * nx));
-                fx[j] = madd::<FUSED>(wgt, nx, fx[j]);
-                fy[j] = madd::<FUSED>(wgt, ny, fy[j]);
-                fz[j] = madd::<FUSED>(wgt, nz, fz[j]);
-                let (cxn, cyn, czn) = if is_fast {
-                    (cxn, cyn, czn)
-                } else {
-                    (0.0, 0.0, 0.0)
-                };
-                tx[j] = madd::<FUSED>(wgt, mx, tx[j] - cxn);
-                ty[j] = madd::<FUSED>(wgt, my, ty[j] - cyn);
-                tz[j] = madd::<FUSED>(wgt, mz, tz[j] - czn);
-                fast[j] += one;
+                one[j] = if full & lead { 1.0 } else { 0.0 };
                 // Padding facets have zero area.
                 sub[j] += if full & (area[j] > 0.0) { 1.0 } else { 0.0 };
+            }
+            if one.iter().any(|&o| o != 0.0) {
+                let jm = &p.j;
+                for j in 0..PACK {
+                    let (nx, ny, nz) = (nx[j], ny[j], nz[j]);
+                    // The state was checked finite, so 0 * (finite) is an exact 0.
+                    let wgt = one[j] * area[j] * zc[j];
+                    // (J u) x n, J symmetric (xx, yy, zz, xy, xz, yz)
+                    let (jxx, jyy, jzz, jxy, jxz, jyz) =
+                        (jm[0][j], jm[1][j], jm[2][j], jm[3][j], jm[4][j], jm[5][j]);
+                    let jux = madd::<FUSED>(jxx, ux, madd::<FUSED>(jxy, uy, jxz * uz));
+                    let juy = madd::<FUSED>(jxy, ux, madd::<FUSED>(jyy, uy, jyz * uz));
+                    let juz = madd::<FUSED>(jxz, ux, madd::<FUSED>(jyz, uy, jzz * uz));
+                    let cxn = madd::<FUSED>(juy, nz, -(juz * ny));
+                    let cyn = madd::<FUSED>(juz, nx, -(jux * nz));
+                    let czn = madd::<FUSED>(jux, ny, -(juy * nx));
+                    fx[j] = madd::<FUSED>(wgt, nx, fx[j]);
+                    fy[j] = madd::<FUSED>(wgt, ny, fy[j]);
+                    fz[j] = madd::<FUSED>(wgt, nz, fz[j]);
+                    let is_fast = one[j] != 0.0;
+                    let (cxn, cyn, czn) = if is_fast {
+                        (cxn, cyn, czn)
+                    } else {
+                        (0.0, 0.0, 0.0)
+                    };
+                    tx[j] = madd::<FUSED>(wgt, m[0][j], tx[j] - cxn);
+                    ty[j] = madd::<FUSED>(wgt, m[1][j], ty[j] - cyn);
+                    tz[j] = madd::<FUSED>(wgt, m[2][j], tz[j] - czn);
+                    fast[j] += one[j];
+                }
             }
             *bits = ls
                 .iter()
