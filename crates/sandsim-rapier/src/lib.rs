@@ -1482,11 +1482,20 @@ fn resist(
     if mass <= 0.0 || dt <= 0.0 {
         return zero;
     }
-    let iw = inertia_times(body, w);
     if holds(body, law, v_free, w, dt) {
-        // Hold: cancel the free twist exactly.
-        let force = -v_free * (mass / dt);
-        let torque = -iw / dt;
+        // Hold: cancel the free twist exactly. Components below f32's smallest
+        // normal number are left alone: rapier cannot apply so small a change
+        // exactly (subnormal rounding), and cancelling them would swap their
+        // sign every step instead of letting the body rest bit-identically.
+        let normal = |x: &f64| {
+            if x.abs() < f32::MIN_POSITIVE as f64 {
+                0.0
+            } else {
+                *x
+            }
+        };
+        let force = -v_free.map(|x| normal(&x)) * (mass / dt);
+        let torque = -inertia_times(body, &w.map(|x| normal(&x))) / dt;
         let f2 = law.force.norm_squared();
         let scale = if f2 > 0.0 {
             (force.dot(&law.force) / f2).max(0.0)
