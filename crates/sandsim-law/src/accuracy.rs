@@ -7,7 +7,7 @@
 //! `dF = K z (-n) dA` (K = [`Medium::pressure_gradient`], N/m^3) over the
 //! leading, submerged part of the *true* surface, not of a triangulation:
 //! - sphere and cone, descending vertically: the closed forms of
-//!   [`analytic`](crate::analytic);
+//!   [`analytic`];
 //! - cylinder, any orientation, any translation: the caps in closed form
 //!   (circular-segment moments), the lateral surface analytically along the
 //!   axis and by Gauss-Legendre quadrature around it, split at every angle

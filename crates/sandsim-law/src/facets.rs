@@ -1,5 +1,7 @@
-//! Body-frame facet data, precomputed once per mesh in a structure-of-arrays
-//! layout that the wrench kernel streams through.
+//! Body-frame facet data, precomputed once per mesh: per-facet arrays, the
+//! packs the wrench kernel streams through, and the groups' bounds and sums.
+//! The facets are reordered into compact patches (`patch_order`), so the
+//! order of [`FacetMesh::facet`] is not the input mesh's.
 
 use nalgebra::{Point3, Vector3};
 
@@ -70,7 +72,7 @@ pub(crate) struct Hot {
     /// Bounding sphere `[x, y, z, r]` (m) of each pack's facets (as `groups`):
     /// a pack wholly above the surface is skipped.
     pub pack_spheres: Vec<[f64; 4]>,
-    /// The lane loop's copy of the data above, [`PACK`] facets per pack
+    /// What the lane loop reads of the data above, [`PACK`] facets per pack
     /// (the last one padded with inert facets: zero area, normal and radius).
     pub packs: Vec<Pack>,
 }
@@ -390,7 +392,7 @@ impl FacetMesh {
         }
     }
 
-    /// Number of facets.
+    /// Number of facets (the input's, less any zero-area slivers).
     pub fn len(&self) -> usize {
         self.hot.area.len()
     }
@@ -436,7 +438,9 @@ impl FacetMesh {
         &self.vertices
     }
 
-    /// The corners of facet `i` in the body frame, m.
+    /// The corners of facet `i` in the body frame, m. Facets are numbered in
+    /// the kernel's order (neighbouring facets together), not the input
+    /// mesh's; zero-area facets of the input are not among them.
     pub fn facet(&self, i: usize) -> [Point3<f64>; 3] {
         self.corners[i]
     }

@@ -2,19 +2,19 @@
 //!
 //! # Model
 //!
-//! A body of mass `m` [kg] enters a granular bed vertically. `z >= 0` [m] is the depth of
-//! its lowest point below the free surface (down positive) and `v = dz/dt >= 0` [m/s].
+//! A body of mass `m` \[kg\] enters a granular bed vertically. `z >= 0` \[m\] is the depth of
+//! its lowest point below the free surface (down positive) and `v = dz/dt >= 0` \[m/s\].
 //! While it moves,
 //!
 //! `m dv/dt = m g - F(z) - b(z) v^2`,
 //!
-//! with the depth-dependent quasi-static resistance `F(z)` [N] and the inertial drag
-//! coefficient `b(z)` [kg/m]. The body enters at `z = 0` with speed `v0 >= 0`
+//! with the depth-dependent quasi-static resistance `F(z)` \[N\] and the inertial drag
+//! coefficient `b(z)` \[kg/m\]. The body enters at `z = 0` with speed `v0 >= 0`
 //! (`v0 = sqrt(2 g h)` after a drop from height `h`, see [`drop_speed`]). It stops at the
 //! final depth `d`, the first depth where `v = 0`; afterwards static friction in the
-//! grains holds it. `T` [s] is the time from entry to stop.
+//! grains holds it. `T` \[s\] is the time from entry to stop.
 //!
-//! With `w = v^2` [m^2/s^2] and `dz` as the independent variable the equation is linear:
+//! With `w = v^2` \[m^2/s^2\] and `dz` as the independent variable the equation is linear:
 //!
 //! `(m/2) w'(z) + b(z) w = m g - F(z)`,  `w(0) = v0^2`,  `d = min { z > 0 : w(z) = 0 }`,
 //!
@@ -22,7 +22,7 @@
 //!
 //! # Case 1: flat punch, `F = k z`, constant `b` ([`LinearImpact`])
 //!
-//! With `beta = 2 b / m` [1/m],
+//! With `beta = 2 b / m` \[1/m\],
 //!
 //! `w(z) = v0^2 e^{-beta z} + 2 g z E1(beta z) - (k/m) z^2 E2(beta z)`,
 //! `E1(x) = (1 - e^{-x})/x`, `E2(x) = 2 (e^{-x} - 1 + x)/x^2`,
@@ -67,7 +67,7 @@
 //! # Case 2: sphere of radius `R` ([`SphereImpact`])
 //!
 //! `F(z) = K pi (R - z/3) z^2` for `z <= R` and `F(z) = K pi (z - R/3) R^2` beyond, with
-//! `K = alpha mu rho g (1 - U/Uc)` [N/m^3]. The drag is [`SphereDrag`]. On `[0, R]`,
+//! `K = alpha mu rho g (1 - U/Uc)` \[N/m^3\]. The drag is [`SphereDrag`]. On `[0, R]`,
 //!
 //! `w(z) = v0^2 e^{-B(z)} + integral_0^z (2 g - 2 F(s)/m) e^{B(s) - B(z)} ds`,
 //! `B(z) = integral_0^z 2 b(s)/m ds` (a polynomial, integrated exactly),
@@ -98,8 +98,8 @@
 //! ```
 //! use sandsim_law::impact::{LinearImpact, SphereDrag, SphereImpact};
 //!
-//! let k_res = 35.0 * 0.40 * 1480.0 * 9.81; // K [N/m^3]
-//! let r = 0.0127; // [m]
+//! let k_res = 35.0 * 0.40 * 1480.0 * 9.81; // K \[N/m^3\]
+//! let r = 0.0127; // \[m\]
 //! let drag = SphereDrag::Element { c_rho: 2.0 * 1480.0 };
 //! let sphere = SphereImpact::from_drop_height(0.07, 9.81, r, k_res, drag, 0.2)?;
 //! let out = sphere.solve()?;
@@ -125,31 +125,31 @@ pub enum ImpactError {
         /// The value given (SI units of that parameter).
         value: f64,
     },
-    /// The mass must be strictly positive [kg].
+    /// The mass must be strictly positive \[kg\].
     #[error("mass must be > 0 kg, got {0}")]
     NonPositiveMass(f64),
-    /// The stiffness `k` of the linear resistance `F = k z` must be strictly positive [N/m].
+    /// The stiffness `k` of the linear resistance `F = k z` must be strictly positive \[N/m\].
     #[error("stiffness k must be > 0 N/m, got {0}")]
     NonPositiveStiffness(f64),
-    /// The resistance coefficient `K` of the sphere must be strictly positive [N/m^3].
+    /// The resistance coefficient `K` of the sphere must be strictly positive \[N/m^3\].
     #[error("resistance coefficient K must be > 0 N/m^3, got {0}")]
     NonPositiveResistance(f64),
-    /// The sphere radius must be strictly positive [m].
+    /// The sphere radius must be strictly positive \[m\].
     #[error("radius must be > 0 m, got {0}")]
     NonPositiveRadius(f64),
-    /// A drag coefficient (`b` [kg/m] or `C rho` [kg/m^3]) must be non-negative.
+    /// A drag coefficient (`b` \[kg/m\] or `C rho` \[kg/m^3\]) must be non-negative.
     #[error("drag coefficient must be >= 0, got {0}")]
     NegativeDrag(f64),
-    /// The entry speed must be non-negative [m/s].
+    /// The entry speed must be non-negative \[m/s\].
     #[error("entry speed v0 must be >= 0 m/s, got {0}")]
     NegativeSpeed(f64),
-    /// The drop height must be non-negative [m].
+    /// The drop height must be non-negative \[m\].
     #[error("drop height must be >= 0 m, got {0}")]
     NegativeHeight(f64),
-    /// The gravitational acceleration must be non-negative [m/s^2].
+    /// The gravitational acceleration must be non-negative \[m/s^2\].
     #[error("gravity must be >= 0 m/s^2, got {0}")]
     NegativeGravity(f64),
-    /// The relative tolerance of the ODE integrator must lie in (0, 1) [-].
+    /// The relative tolerance of the ODE integrator must lie in (0, 1) \[-\].
     #[error("relative tolerance must be in (0, 1), got {0}")]
     InvalidTolerance(f64),
     /// A user-supplied force or drag function returned a non-finite value at entry.
@@ -163,13 +163,13 @@ pub enum ImpactError {
     OdeDidNotStop {
         /// Number of steps taken.
         steps: usize,
-        /// Simulated time reached [s].
+        /// Simulated time reached \[s\].
         time: f64,
     },
     /// The ODE step size collapsed (non-finite or too stiff right-hand side).
     #[error("ODE step size underflow at t = {time} s")]
     OdeStepUnderflow {
-        /// Simulated time reached [s].
+        /// Simulated time reached \[s\].
         time: f64,
     },
     /// An intermediate or final quantity is outside the range of `f64`.
@@ -183,9 +183,9 @@ pub enum ImpactError {
 /// Result of an impact computation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImpactOutcome {
-    /// Final penetration depth `d` below the free surface [m].
+    /// Final penetration depth `d` below the free surface \[m\].
     pub depth: f64,
-    /// Time from entry (`z = 0`) until the body stops [s].
+    /// Time from entry (`z = 0`) until the body stops \[s\].
     pub time: f64,
 }
 
@@ -233,7 +233,7 @@ fn check_drag(name: &'static str, b: f64) -> Result<f64, ImpactError> {
     }
 }
 
-/// Impact speed [m/s] after a free fall from `height` [m] under `gravity` [m/s^2]:
+/// Impact speed \[m/s\] after a free fall from `height` \[m\] under `gravity` \[m/s^2\]:
 /// `sqrt(2 g h)`.
 pub fn drop_speed(gravity: f64, height: f64) -> Result<f64, ImpactError> {
     let g = check_gravity(gravity)?;
@@ -656,21 +656,21 @@ fn time_integral<W: Fn(f64, f64) -> f64>(
 /// `w' + 2 c w = 2 g - 2 kappa z`.
 #[derive(Debug, Clone, Copy)]
 struct Lin {
-    /// gravity (may be negative: effective gravity of the sphere's second segment) [m/s^2]
+    /// gravity (may be negative: effective gravity of the sphere's second segment) \[m/s^2\]
     g: f64,
-    /// k/m [1/s^2]
+    /// k/m \[1/s^2\]
     kappa: f64,
-    /// b/m [1/m]
+    /// b/m \[1/m\]
     c: f64,
-    /// speed squared at entry [m^2/s^2]
+    /// speed squared at entry \[m^2/s^2\]
     w0: f64,
 }
 
 #[derive(Debug, Clone, Copy)]
 struct LinDepth {
-    /// final depth [m]
+    /// final depth \[m\]
     d: f64,
-    /// d - g/kappa [m] (>= 0)
+    /// d - g/kappa \[m\] (>= 0)
     dd: f64,
     /// the b = 0 formulas were used
     no_drag: bool,
@@ -819,8 +819,8 @@ pub struct LinearImpact {
 }
 
 impl LinearImpact {
-    /// Validated parameters: `mass` `m > 0` [kg], `gravity` `g >= 0` [m/s^2],
-    /// `stiffness` `k > 0` [N/m], `drag` `b >= 0` [kg/m], `entry_speed` `v0 >= 0` [m/s].
+    /// Validated parameters: `mass` `m > 0` \[kg\], `gravity` `g >= 0` \[m/s^2\],
+    /// `stiffness` `k > 0` \[N/m\], `drag` `b >= 0` \[kg/m\], `entry_speed` `v0 >= 0` \[m/s\].
     pub fn new(
         mass: f64,
         gravity: f64,
@@ -845,7 +845,7 @@ impl LinearImpact {
         })
     }
 
-    /// As [`LinearImpact::new`], with the entry speed of a drop from `height` [m]
+    /// As [`LinearImpact::new`], with the entry speed of a drop from `height` \[m\]
     /// (`v0 = sqrt(2 g h)`).
     pub fn from_drop_height(
         mass: f64,
@@ -858,27 +858,27 @@ impl LinearImpact {
         Self::new(mass, gravity, stiffness, drag, v0)
     }
 
-    /// Mass `m` [kg].
+    /// Mass `m` \[kg\].
     pub fn mass(&self) -> f64 {
         self.mass
     }
 
-    /// Gravitational acceleration `g` [m/s^2].
+    /// Gravitational acceleration `g` \[m/s^2\].
     pub fn gravity(&self) -> f64 {
         self.gravity
     }
 
-    /// Stiffness `k` of `F = k z` [N/m].
+    /// Stiffness `k` of `F = k z` \[N/m\].
     pub fn stiffness(&self) -> f64 {
         self.stiffness
     }
 
-    /// Drag coefficient `b` [kg/m].
+    /// Drag coefficient `b` \[kg/m\].
     pub fn drag(&self) -> f64 {
         self.drag
     }
 
-    /// Entry speed `v0` at `z = 0` [m/s].
+    /// Entry speed `v0` at `z = 0` \[m/s\].
     pub fn entry_speed(&self) -> f64 {
         self.entry_speed
     }
@@ -893,12 +893,12 @@ impl LinearImpact {
         )
     }
 
-    /// Final depth `d` [m] from the closed form (no quadrature).
+    /// Final depth `d` \[m\] from the closed form (no quadrature).
     pub fn depth(&self) -> Result<f64, ImpactError> {
         Ok(self.core()?.depth()?.d)
     }
 
-    /// Final depth [m] and time to stop [s].
+    /// Final depth \[m\] and time to stop \[s\].
     pub fn solve(&self) -> Result<ImpactOutcome, ImpactError> {
         let core = self.core()?;
         let ld = core.depth()?;
@@ -911,7 +911,7 @@ impl LinearImpact {
         Ok(ImpactOutcome { depth: ld.d, time })
     }
 
-    /// Speed squared `w(z) = v(z)^2` [m^2/s^2] at depth `z` [m] of the solution of the
+    /// Speed squared `w(z) = v(z)^2` \[m^2/s^2\] at depth `z` \[m\] of the solution of the
     /// linear equation for `w`; it is zero at the final depth and negative beyond it
     /// (the analytic continuation, not a physical state). NaN if `k/m` or `b/m` overflow.
     pub fn speed_squared(&self, z: f64) -> f64 {
@@ -931,12 +931,12 @@ impl LinearImpact {
 pub enum SphereDrag {
     /// No inertial drag, `b = 0`.
     None,
-    /// Depth-independent drag coefficient `b` [kg/m].
+    /// Depth-independent drag coefficient `b` \[kg/m\].
     Constant(f64),
     /// Sum of `C rho (n . v)^2` over the immersed leading surface:
     /// `b(z) = c_rho (pi R^2/2) (1 - (1 - z/R)^4)` for `z < R`, `c_rho pi R^2/2` beyond.
     Element {
-        /// `C rho` [kg/m^3]: dimensionless drag coefficient times grain bulk density.
+        /// `C rho` \[kg/m^3\]: dimensionless drag coefficient times grain bulk density.
         c_rho: f64,
     },
 }
@@ -963,10 +963,10 @@ enum SphereStop {
 }
 
 impl SphereImpact {
-    /// Validated parameters: `mass` `m > 0` [kg], `gravity` `g >= 0` [m/s^2],
-    /// `radius` `R > 0` [m], `resistance` `K > 0` [N/m^3]
+    /// Validated parameters: `mass` `m > 0` \[kg\], `gravity` `g >= 0` \[m/s^2\],
+    /// `radius` `R > 0` \[m\], `resistance` `K > 0` \[N/m^3\]
     /// (`K = alpha mu rho g (1 - U/Uc)`), `drag` (coefficients `>= 0`), `entry_speed`
-    /// `v0 >= 0` [m/s].
+    /// `v0 >= 0` \[m/s\].
     pub fn new(
         mass: f64,
         gravity: f64,
@@ -1005,7 +1005,7 @@ impl SphereImpact {
         })
     }
 
-    /// As [`SphereImpact::new`], with the entry speed of a drop from `height` [m].
+    /// As [`SphereImpact::new`], with the entry speed of a drop from `height` \[m\].
     pub fn from_drop_height(
         mass: f64,
         gravity: f64,
@@ -1018,17 +1018,17 @@ impl SphereImpact {
         Self::new(mass, gravity, radius, resistance, drag, v0)
     }
 
-    /// Entry speed `v0` [m/s].
+    /// Entry speed `v0` \[m/s\].
     pub fn entry_speed(&self) -> f64 {
         self.entry_speed
     }
 
-    /// Sphere radius `R` [m].
+    /// Sphere radius `R` \[m\].
     pub fn radius(&self) -> f64 {
         self.radius
     }
 
-    /// Quasi-static resistance `F(z)` [N] at depth `z` [m] (0 for `z <= 0`).
+    /// Quasi-static resistance `F(z)` \[N\] at depth `z` \[m\] (0 for `z <= 0`).
     pub fn force(&self, z: f64) -> f64 {
         let (r, kp) = (self.radius, self.resistance * std::f64::consts::PI);
         if z <= 0.0 {
@@ -1040,7 +1040,7 @@ impl SphereImpact {
         }
     }
 
-    /// Drag coefficient `b(z)` [kg/m] at depth `z` [m] (0 for `z <= 0`).
+    /// Drag coefficient `b(z)` \[kg/m\] at depth `z` \[m\] (0 for `z <= 0`).
     pub fn drag_coefficient(&self, z: f64) -> f64 {
         let r = self.radius;
         match self.drag {
@@ -1076,7 +1076,7 @@ impl SphereImpact {
         }
     }
 
-    /// `2 g - 2 F(z)/m` [m/s^2] for `0 <= z <= R`.
+    /// `2 g - 2 F(z)/m` \[m/s^2\] for `0 <= z <= R`.
     fn accel2(&self, z: f64) -> f64 {
         let kpm = self.resistance / self.mass * std::f64::consts::PI;
         2.0 * self.gravity - 2.0 * kpm * (self.radius - z / 3.0) * z * z
@@ -1247,7 +1247,7 @@ impl SphereImpact {
         Ok(SphereStop::Before(x))
     }
 
-    /// Final depth `d` [m].
+    /// Final depth `d` \[m\].
     pub fn depth(&self) -> Result<f64, ImpactError> {
         let d = match self.locate_stop()? {
             SphereStop::Before(d) => d,
@@ -1262,7 +1262,7 @@ impl SphereImpact {
         }
     }
 
-    /// Final depth [m] and time to stop [s].
+    /// Final depth \[m\] and time to stop \[s\].
     pub fn solve(&self) -> Result<ImpactOutcome, ImpactError> {
         let r = self.radius;
         let out = match self.locate_stop()? {
@@ -1313,7 +1313,7 @@ impl SphereImpact {
         }
     }
 
-    /// Speed squared `w(z)` [m^2/s^2] at depth `z >= 0` [m] (negative beyond the stop: the
+    /// Speed squared `w(z)` \[m^2/s^2\] at depth `z >= 0` \[m\] (negative beyond the stop: the
     /// analytic continuation of the linear equation for `w`).
     pub fn speed_squared(&self, z: f64) -> f64 {
         let r = self.radius;
@@ -1334,13 +1334,13 @@ impl SphereImpact {
 
 /// Integrates `m dv/dt = m g - force(z) - drag(z) v^2`, `dz/dt = v` from `z = 0`,
 /// `v = v0` with an adaptive Dormand-Prince 5(4) method until `v` first reaches 0, and
-/// returns the stopping depth [m] and time [s].
+/// returns the stopping depth \[m\] and time \[s\].
 ///
-/// `mass` [kg] > 0; `gravity` [m/s^2] any finite value (negative allowed, for effective
-/// gravities); `force(z)` [N] and `drag(z)` [kg/m] are evaluated at the depths `z` [m]
+/// `mass` \[kg\] > 0; `gravity` \[m/s^2\] any finite value (negative allowed, for effective
+/// gravities); `force(z)` \[N\] and `drag(z)` \[kg/m\] are evaluated at the depths `z` \[m\]
 /// of the Runge-Kutta stages (`z >= 0` up to stage overshoot); the drag term is
 /// `drag(z) v^2`, analytic through `v = 0`, which the stop location relies on;
-/// `v0` [m/s] >= 0; `rtol` in (0, 1) is the per-step relative tolerance (values below
+/// `v0` \[m/s\] >= 0; `rtol` in (0, 1) is the per-step relative tolerance (values below
 /// 1e-15 are raised to 1e-15). The absolute tolerances are `rtol` times the largest
 /// depth and speed reached so far. The stop is located by re-stepping from the last
 /// accepted state with the step size that makes `v` vanish (Illinois iteration), so it

@@ -1,13 +1,28 @@
-//! The hot loop of the normal law: facets streamed in lanes of `L`, branch-free
-//! classification, per-lane accumulators the compiler keeps in vector
-//! registers, and a scalar fallback only for the few facets that straddle the
-//! surface or the leading line. Compiled for AVX-512 and AVX2+FMA as well as
-//! the baseline, and chosen at run time.
+//! The hot loop of the normal law, in three tiers:
+//!
+//! 1. groups of [`GROUP`] neighbouring facets that face one way (the facet
+//!    order is made so when the mesh is built): a group wholly above the
+//!    surface is skipped; one wholly submerged and, by the bounds on its
+//!    normals, wholly leading is summed in closed form from its
+//!    [`GroupSums`] (wholly trailing: nothing to add);
+//! 2. the lane loop over the other groups' packs of [`PACK`] facets (packs
+//!    wholly above the surface skipped): branch-free classification and
+//!    per-lane accumulators the compiler keeps in vector registers, compiled
+//!    for AVX-512 and AVX2+FMA as well as the baseline and chosen at run time;
+//! 3. `recheck`, for the few facets whose bounding sphere straddles the
+//!    surface or the leading line: exact tests at the corners, the surface
+//!    clip in closed form, and the general clipper (the `slow` callback) only
+//!    for a facet cut by the leading line.
 //!
 //! For a facet wholly submerged and leading, with weight `w = A z_c`:
-//! `F -= K w n` and `T -= K (w (c x n) - (J u) x n)`, where
-//! `(J u) x n = sum_k u_k Q_k` with `Q_k = (J e_k) x n` precomputed, so the
-//! kernel forms `(J u) x n` with nine multiply-adds per facet.
+//! `F -= K w n` and `T -= K (w (c x n) - (J u) x n)`. The loop forms `c x n`
+//! and `(J u) x n` from the centroid, the normal and J rather than reading
+//! them: beyond the L2 cache it is bound by the bytes it reads per facet.
+//!
+//! The compiler's vectorisation of the lane loop is fragile (one extra
+//! loop-carried counter once made it scalar, 3x slower): after changing it,
+//! check that `lanes_avx512` still uses `zmm` registers (`objdump -d`) and
+//! compare `cargo bench -p sandsim-law --bench kernel`.
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
@@ -42,7 +57,8 @@ pub fn force_kernel(kernel: Kernel) {
 static GROUP_SUMS: AtomicBool = AtomicBool::new(true);
 
 /// Turns the closed-form sums of whole facet groups on or off for the whole
-/// process (on by default): off, every facet goes through the lane loop. The
+/// process (on by default; a process-wide switch, so a test that flips it
+/// must be alone in its binary): off, every facet goes through the lane loop. The
 /// benches measure the loop alone with it off; tests compare the two. Not part
 /// of the stable API.
 #[doc(hidden)]
