@@ -30,7 +30,7 @@ use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use nalgebra::Vector3;
 
 use crate::facets::{FacetMesh, GroupSums, Pack, GROUP, PACK};
-use crate::wrench::surface_clip_moments;
+use crate::wrench::clip_moments;
 
 /// The compiled variants of the lane loop.
 #[doc(hidden)]
@@ -387,8 +387,9 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
 /// surface or the leading line): tested exactly at its corners (depth and
 /// normal speed are linear over it, so their extremes are at corners); what
 /// that settles is summed here as the lanes would (wholly submerged and
-/// leading), or clipped at the surface in closed form (wholly leading), and
-/// only a facet cut by the leading line goes to the slow path. Facet `i` is
+/// leading), or clipped in closed form (at the surface when wholly leading,
+/// at the leading line when wholly submerged); only a facet cut by both goes
+/// to the slow path. Facet `i` is
 /// lane `j` of pack `p` (just streamed, so in cache).
 // Not inlined into the lane loop: compiled for the baseline, where the
 // compiler does not turn the pack reads into (slow) vector gathers.
@@ -421,8 +422,9 @@ fn recheck(
     let s = [ahead(&corners[0]), ahead(&corners[1]), ahead(&corners[2])];
     let leading = s[0] > 0.0 && s[1] > 0.0 && s[2] > 0.0;
     let trailing = s[0] <= 0.0 && s[1] <= 0.0 && s[2] <= 0.0;
-    if !(leading || trailing) {
-        slow(i, p, j); // partly leading
+    let submerged = z[0] >= 0.0 && z[1] >= 0.0 && z[2] >= 0.0;
+    if !(leading || trailing || submerged) {
+        slow(i, p, j); // cut by the surface and the leading line
         return;
     }
     // Some part submerged: counted here unless the lanes' radius test did.
@@ -433,9 +435,14 @@ fn recheck(
     if trailing {
         return;
     }
-    if !(z[0] >= 0.0 && z[1] >= 0.0 && z[2] >= 0.0) {
-        // Wholly leading, cut by the surface alone: in closed form.
-        let (z_int, zr) = surface_clip_moments(&corners, &z, p.area[j]);
+    if !(leading && submerged) {
+        // Cut by the surface alone (wholly leading) or by the leading line
+        // alone (wholly submerged): in closed form.
+        let (z_int, zr) = if leading {
+            clip_moments::<true>(&corners, &z, &z, p.area[j])
+        } else {
+            clip_moments::<false>(&corners, &z, &s, p.area[j])
+        };
         // integral z (r x n) dA = (integral z r dA) x n
         total[0] += z_int * nx;
         total[1] += z_int * ny;

@@ -483,7 +483,8 @@ fn normal_law_groups(
         if tri.iter().all(|t| t.s > frame.tol) {
             // Only the free surface cuts it: closed form.
             let corners = [tri[0].p, tri[1].p, tri[2].p];
-            let (z, zr) = surface_clip_moments(&corners, &tri.map(|t| t.z), p.area[j]);
+            let depths = tri.map(|t| t.z);
+            let (z, zr) = clip_moments::<true>(&corners, &depths, &depths, p.area[j]);
             force -= n * (k * z);
             torque -= zr.cross(&n) * k;
             clipped += 1;
@@ -704,50 +705,60 @@ fn whole_facet_moments(
     }
 }
 
-/// Depth moments `(integral z dA, integral z r dA)` (m^3, m^4) of the
-/// submerged part of a triangle with corners `p` (m) at depths `z` (m) and
-/// area `area` (m^2), cut by the free surface only: one corner below gives a
-/// small triangle; two below give the whole triangle minus the emerged tip
-/// (whose depth integrals are negative).
+/// Depth moments `(integral z dA, integral z r dA)` (m^3, m^4) over the part
+/// of a triangle where a linear `key` is positive: corners `p` (m), depths `z`
+/// (m) and keys at the corners, area `area` (m^2). With `key = z` it is the
+/// submerged part (the free surface cuts it); with the normal speed as the key,
+/// the leading part (the leading line cuts it). One corner on the positive side
+/// gives a small triangle; two give the whole triangle minus the other tip.
+/// `SURFACE` says that the key is the depth (`key == z`), which is then zero
+/// where the edges cross.
 #[inline]
-pub(crate) fn surface_clip_moments(
+pub(crate) fn clip_moments<const SURFACE: bool>(
     p: &[Vector3<f64>; 3],
     z: &[f64; 3],
+    key: &[f64; 3],
     area: f64,
 ) -> (f64, Vector3<f64>) {
     const NEXT: [usize; 3] = [1, 2, 0];
     const LAST: [usize; 3] = [2, 0, 1];
-    let below = [z[0] > 0.0, z[1] > 0.0, z[2] > 0.0];
-    // Whole triangle: A z_c and A/12 (sum z_i p_i + 9 z_c r_c), 9 z_c r_c = (sum z)(sum p).
-    let whole = || {
-        let z_sum = z[0] + z[1] + z[2];
-        let zr = p[0] * z[0] + p[1] * z[1] + p[2] * z[2] + (p[0] + p[1] + p[2]) * z_sum;
-        (area * z_sum / 3.0, zr * (area / 12.0))
+    // integral of z and z r over a triangle with corners q, depths zq, area a:
+    // a z_c and a/12 (sum z_i q_i + 9 z_c r_c), 9 z_c r_c = (sum z)(sum q).
+    let moments = |q: [Vector3<f64>; 3], zq: [f64; 3], a: f64| {
+        let z_sum = zq[0] + zq[1] + zq[2];
+        let zr = q[0] * zq[0] + q[1] * zq[1] + q[2] * zq[2] + (q[0] + q[1] + q[2]) * z_sum;
+        (a * z_sum / 3.0, zr * (a / 12.0))
     };
-    // Triangle (a, q_b, q_c) with depths (z_a, 0, 0), q where the edges from
-    // corner k (alone on its side) cross the surface.
+    // Triangle (a, q_b, q_c), q where the edges from corner k (alone on its
+    // side of key = 0) cross it.
     let corner = |k: usize| {
         let (a, b, c) = (k, NEXT[k], LAST[k]);
-        let tb = z[a] / (z[a] - z[b]);
-        let tc = z[a] / (z[a] - z[c]);
-        let qb = p[a] + (p[b] - p[a]) * tb;
-        let qc = p[a] + (p[c] - p[a]) * tc;
-        let z_area = area * tb * tc * z[a];
-        (z_area / 3.0, (p[a] * 2.0 + qb + qc) * (z_area / 12.0))
+        let tb = key[a] / (key[a] - key[b]);
+        let tc = key[a] / (key[a] - key[c]);
+        let (qb, qc) = (p[a] + (p[b] - p[a]) * tb, p[a] + (p[c] - p[a]) * tc);
+        if SURFACE {
+            // Depths (z_a, 0, 0): A' z_a / 3 and A' z_a / 12 (2 a + q_b + q_c).
+            let z_area = area * tb * tc * z[a];
+            (z_area / 3.0, (p[a] * 2.0 + qb + qc) * (z_area / 12.0))
+        } else {
+            let zq = [z[a], z[a] + (z[b] - z[a]) * tb, z[a] + (z[c] - z[a]) * tc];
+            moments([p[a], qb, qc], zq, area * tb * tc)
+        }
     };
-    match below {
-        [true, true, true] => whole(),
+    let inside = [key[0] > 0.0, key[1] > 0.0, key[2] > 0.0];
+    match inside {
+        [true, true, true] => moments(*p, *z, area),
         [false, false, false] => (0.0, Vector3::zeros()),
         _ => {
-            let count = below.iter().filter(|&&b| b).count();
+            let count = inside.iter().filter(|&&b| b).count();
             // The corner alone on its side.
-            let k = (0..3).find(|&k| below[k] == (count == 1)).unwrap_or(0);
+            let k = (0..3).find(|&k| inside[k] == (count == 1)).unwrap_or(0);
             if count == 1 {
                 corner(k)
             } else {
-                let (z, zr) = whole();
+                let (z_int, zr) = moments(*p, *z, area);
                 let (tip_z, tip_zr) = corner(k);
-                (z - tip_z, zr - tip_zr)
+                (z_int - tip_z, zr - tip_zr)
             }
         }
     }
