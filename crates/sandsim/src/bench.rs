@@ -773,7 +773,7 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     text += &format!("{away_line}\n");
     md += &format!("\n{away_line}.\n");
     text += &kernel.text;
-    md += &format!("\n- {}", kernel.text.replace("\n  ", "\n- "));
+    md += &format!("\n- {}\n", kernel.text.trim_end().replace("\n  ", "\n  - "));
 
     let mut written = Vec::new();
     // Pareto plot: error against time per evaluation, one series per case.
