@@ -15,8 +15,10 @@
 //!
 //! Inertial drag `C rho (n . v)^2` is quadratic (its moment cubic) in position;
 //! for a translating body `n . v` is constant per facet and the integral is
-//! exact with the centroid; for a rotating body a degree-3 rule (vertices,
-//! edge midpoints and centroid) integrates it exactly.
+//! exact with the centroid; for a rotating body `n . v` is linear over a facet,
+//! and a whole facet's integrals follow in closed form from its second and
+//! third moments (sums over its corners), a clipped region's from a degree-3
+//! rule (vertices, edge midpoints and centroid): exact either way.
 //!
 //! The tangential law and tangential friction act along the unit tangential
 //! velocity of the element. For a translating body it is constant per facet
@@ -925,25 +927,22 @@ fn drag(
         // integral of s^2 dA and of s^2 r dA over the region
         let (s2, s2r) = if zc - r >= 0.0 && sc - spread > frame.tol {
             if rotating {
-                let p = &facets.corners[i];
-                let tri = [
-                    PVtx {
-                        p: p[0].coords,
-                        z: 0.0,
-                        s: n.dot(&frame.velocity(&p[0].coords)),
-                    },
-                    PVtx {
-                        p: p[1].coords,
-                        z: 0.0,
-                        s: n.dot(&frame.velocity(&p[1].coords)),
-                    },
-                    PVtx {
-                        p: p[2].coords,
-                        z: 0.0,
-                        s: n.dot(&frame.velocity(&p[2].coords)),
-                    },
-                ];
-                cubic_moments(&tri, &n)
+                // s = sc + g . d over the facet (d = r - c, g = n x w):
+                // integral s^2 = A sc^2 + g^T J g and integral s^2 d =
+                // 2 sc J g + K[g, g], with J = A/12 sum d_k d_k^T and the
+                // third moment K = A/30 sum d_k d_k d_k over the corners.
+                let g = n.cross(&frame.w);
+                let a = h.area[i];
+                let (mut t2, mut td, mut t2d) = (0.0, Vector3::zeros(), Vector3::zeros());
+                for q in &facets.corners[i] {
+                    let d = q.coords - c;
+                    let t = g.dot(&d);
+                    t2 += t * t;
+                    td += d * t;
+                    t2d += d * (t * t);
+                }
+                let s2 = a * (sc * sc + t2 / 12.0);
+                (s2, c * s2 + td * (sc * a / 6.0) + t2d * (a / 30.0))
             } else {
                 let a = h.area[i] * sc * sc;
                 (a, c * a)
