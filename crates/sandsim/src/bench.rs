@@ -18,8 +18,9 @@
 //! - **effects**: a 10k-facet sphere, turning and moving obliquely, with the
 //!   quasi-static term alone, plus drag, plus tangential friction; and the
 //!   cost of bodies away from the sand in a rapier world;
-//! - **kernel**: facet evaluations per second on a 10k-facet mesh, the same
-//!   law in NumPy (`bench/numpy_law.py`, run with `--python` or `python3`) and
+//! - **kernel**: facet evaluations per second on a 10k-facet mesh (half
+//!   submerged, buried, tilted and spinning; the kernel as used and its lane
+//!   loop alone, every facet visited), the same law in NumPy (`bench/numpy_law.py`, run with `--python` or `python3`) and
 //!   the ratio, and with the `parallel` feature the speed-up on large meshes.
 
 use std::hint::black_box;
