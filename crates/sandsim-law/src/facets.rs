@@ -59,9 +59,6 @@ pub(crate) struct Hot {
     /// Centroidal second moment of area J = integral (r - c)(r - c)^T dA, m^4
     /// (symmetric: xx, yy, zz, xy, xz, yz), one record per facet.
     pub j: Vec<[f64; 6]>,
-    /// Q_k = (J e_k) x n for k = x, y, z, m^4: `q[3 k + c]` is component c of Q_k,
-    /// so that `(J u) x n = sum_k u_k Q_k`.
-    pub q: [Vec<f64>; 9],
     /// Bounding sphere `[x, y, z, r]` (m) of each run of [`GROUP`] consecutive
     /// facets (a patch, see [`patch_order`]): a run wholly above the surface is
     /// skipped by the kernel. It contains every facet's sphere of `radius`.
@@ -146,13 +143,19 @@ impl GroupSums {
             let (n, m) = (normal(i), moment(i));
             let c = at([&hot.cx, &hot.cy, &hot.cz], i);
             let a = hot.area[i];
+            let [jxx, jyy, jzz, jxy, jxz, jyz] = hot.j[i];
+            let jm = nalgebra::Matrix3::new(jxx, jxy, jxz, jxy, jyy, jyz, jxz, jyz, jzz);
+            for col in 0..3 {
+                // Q_col = (J e_col) x n: (J u) x n = sum_col u_col Q_col.
+                let q = jm.column(col).cross(&n);
+                for r in 0..3 {
+                    s.anc[3 * r + col] += a * n[r] * c[col];
+                    s.amc[3 * r + col] += a * m[r] * c[col] + q[r];
+                }
+            }
             for r in 0..3 {
                 s.an[r] += a * n[r];
                 s.am[r] += a * m[r];
-                for col in 0..3 {
-                    s.anc[3 * r + col] += a * n[r] * c[col];
-                    s.amc[3 * r + col] += a * m[r] * c[col] + hot.q[3 * col + r][i];
-                }
             }
             n_sum += n;
             m_sum += m;
@@ -290,23 +293,6 @@ impl FacetMesh {
             hot.mx.push(m.x);
             hot.my.push(m.y);
             hot.mz.push(m.z);
-            let jm = nalgebra::Matrix3::new(
-                j(0, 0),
-                j(0, 1),
-                j(0, 2),
-                j(0, 1),
-                j(1, 1),
-                j(1, 2),
-                j(0, 2),
-                j(1, 2),
-                j(2, 2),
-            );
-            for k in 0..3 {
-                let qk = jm.column(k).into_owned().cross(&normal);
-                for comp in 0..3 {
-                    hot.q[3 * k + comp].push(qk[comp]);
-                }
-            }
             hot.j
                 .push([j(0, 0), j(1, 1), j(2, 2), j(0, 1), j(0, 2), j(1, 2)]);
             corners.push(p);

@@ -389,8 +389,8 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
 /// that settles is summed here as the lanes would (wholly submerged and
 /// leading), or clipped in closed form (at the surface when wholly leading,
 /// at the leading line when wholly submerged); only a facet cut by both goes
-/// to the slow path. Facet `i` is
-/// lane `j` of pack `p` (just streamed, so in cache).
+/// to the slow path. Facet `i` is lane `j` of pack `p` (just streamed, so in
+/// cache).
 // Not inlined into the lane loop: compiled for the baseline, where the
 // compiler does not turn the pack reads into (slow) vector gathers.
 #[inline(never)]
