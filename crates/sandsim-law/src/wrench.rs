@@ -482,16 +482,8 @@ fn normal_law_groups(
             exact_slow += 1;
             return;
         }
-        if tri.iter().all(|t| t.s > frame.tol) {
-            // Only the free surface cuts it: closed form.
-            let corners = [tri[0].p, tri[1].p, tri[2].p];
-            let depths = tri.map(|t| t.z);
-            let (z, zr) = clip_moments::<true>(&corners, &depths, &depths, p.area[j]);
-            force -= n * (k * z);
-            torque -= zr.cross(&n) * k;
-            clipped += 1;
-            return;
-        }
+        // Cut by the surface and the leading line (the kernel's recheck clips
+        // a facet cut by one of them in closed form): the general clipper.
         let count = clip_region(&tri, frame.tol, &mut poly);
         if count < 3 {
             return;

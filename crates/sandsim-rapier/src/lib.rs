@@ -1487,15 +1487,15 @@ fn resist(
         // normal number are left alone: rapier cannot apply so small a change
         // exactly (subnormal rounding), and cancelling them would swap their
         // sign every step instead of letting the body rest bit-identically.
-        let normal = |x: &f64| {
+        let normal = |x: f64| {
             if x.abs() < f32::MIN_POSITIVE as f64 {
                 0.0
             } else {
-                *x
+                x
             }
         };
-        let force = -v_free.map(|x| normal(&x)) * (mass / dt);
-        let torque = -inertia_times(body, &w.map(|x| normal(&x))) / dt;
+        let force = -v_free.map(normal) * (mass / dt);
+        let torque = -inertia_times(body, &w.map(normal)) / dt;
         let f2 = law.force.norm_squared();
         let scale = if f2 > 0.0 {
             (force.dot(&law.force) / f2).max(0.0)
