@@ -4,7 +4,8 @@ use std::f64::consts::PI;
 
 use nalgebra::Point3;
 use sandsim::scene::{self, Body};
-use sandsim_law::{analytic, evaluate, BodyState, Evaluation, TriMesh};
+use sandsim_exact::analytic;
+use sandsim_law::{evaluate, BodyState, Evaluation, TriMesh};
 
 fn eval(s: &scene::Scene, body: &Body) -> Evaluation {
     let facets = body.facets(&s.file).unwrap();

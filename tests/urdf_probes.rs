@@ -4,7 +4,7 @@
 //! gives the law's force, as the plain kinematic bodies do.
 use sandsim::run::simulate;
 use sandsim::scene;
-use sandsim_law::analytic::Intruder;
+use sandsim_exact::analytic::Intruder;
 
 #[test]
 fn each_lowered_probe_feels_the_papers_force() {

@@ -10,8 +10,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use nalgebra::{Isometry3, Vector3};
 use sandsim_law::{
-    evaluate, force_group_sums, BodyState, Effect, Effects, FacetMesh, Medium, MediumParams,
-    TriMesh,
+    evaluate, evaluate_with, BodyState, Effect, Effects, EvalOptions, FacetMesh, Medium,
+    MediumParams, TriMesh,
 };
 use std::hint::black_box;
 
@@ -63,9 +63,18 @@ fn kernel(c: &mut Criterion) {
         // The lane loop alone: every facet visited, no closed-form group sums.
         for (name, state) in [("half_submerged_lanes", &half), ("buried_lanes", &buried)] {
             group.bench_with_input(BenchmarkId::new(name, n), &body, |b, body| {
-                force_group_sums(false);
-                b.iter(|| evaluate(black_box(&medium), black_box(body), black_box(state)));
-                force_group_sums(true);
+                let lanes = EvalOptions {
+                    group_sums: false,
+                    ..EvalOptions::default()
+                };
+                b.iter(|| {
+                    evaluate_with(
+                        black_box(&medium),
+                        black_box(body),
+                        black_box(state),
+                        &lanes,
+                    )
+                });
             });
         }
         group.bench_with_input(BenchmarkId::new("tilted_spinning", n), &body, |b, body| {

@@ -25,48 +25,42 @@
 //! compare `cargo bench -p sandsim-law --bench kernel`.
 
 use std::ops::Range;
-use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 
 use nalgebra::Vector3;
 
+use crate::clip::clip_moments;
 use crate::facets::{FacetMesh, GroupSums, Pack, GROUP, PACK};
-use crate::wrench::clip_moments;
 
 /// The compiled variants of the lane loop.
-#[doc(hidden)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[repr(u8)]
+/// Which compiled lane loop an evaluation uses (see [`EvalOptions`](crate::EvalOptions)).
+/// Every variant integrates the same facets exactly; they differ only in
+/// rounding (FMA rounds once where the baseline rounds twice).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Kernel {
-    /// Chosen at run time from the CPU's features (the default).
-    Auto = 0,
+    /// Chosen at run time from the CPU's features: AVX-512, else AVX2+FMA,
+    /// else the baseline (the default).
+    #[default]
+    Auto,
     /// Four lanes, no FMA: any CPU.
-    Baseline = 1,
-    /// Four lanes with FMA (x86-64 with AVX2 and FMA).
-    Avx2 = 2,
+    Baseline,
+    /// Four lanes with FMA where the CPU has AVX2 and FMA (the baseline
+    /// elsewhere); never AVX-512.
+    Avx2,
 }
 
-static KERNEL_OVERRIDE: AtomicU8 = AtomicU8::new(Kernel::Auto as u8);
-
-/// Forces a kernel variant for the whole process (tests compare the variants).
-/// Not part of the stable API.
-#[doc(hidden)]
-pub fn force_kernel(kernel: Kernel) {
-    KERNEL_OVERRIDE.store(kernel as u8, Ordering::Relaxed);
+impl Kernel {
+    /// The lane loop this choice runs on this CPU: `"avx512"`, `"avx2"` or
+    /// `"baseline"`.
+    pub fn variant(self) -> &'static str {
+        match variant(self) {
+            Variant::Avx512 => "avx512",
+            Variant::Avx2 => "avx2",
+            Variant::Baseline => "baseline",
+        }
+    }
 }
 
-static GROUP_SUMS: AtomicBool = AtomicBool::new(true);
-
-/// Turns the closed-form sums of whole facet groups on or off for the whole
-/// process (on by default; a process-wide switch, so a test that flips it
-/// must be alone in its binary): off, every facet goes through the lane loop. The
-/// benches measure the loop alone with it off; tests compare the two. Not part
-/// of the stable API.
-#[doc(hidden)]
-pub fn force_group_sums(on: bool) {
-    GROUP_SUMS.store(on, Ordering::Relaxed);
-}
-
-/// The variant the override and the CPU's features select.
+/// The variant `kernel` and the CPU's features select.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Variant {
     Avx512,
@@ -74,36 +68,24 @@ enum Variant {
     Baseline,
 }
 
-fn variant() -> Variant {
-    let chosen = KERNEL_OVERRIDE.load(Ordering::Relaxed);
+fn variant(kernel: Kernel) -> Variant {
     #[cfg(target_arch = "x86_64")]
     {
         let avx2 = std::arch::is_x86_feature_detected!("avx2")
             && std::arch::is_x86_feature_detected!("fma");
-        if chosen == Kernel::Auto as u8
+        if kernel == Kernel::Auto
             && avx2
             && std::arch::is_x86_feature_detected!("avx512f")
             && std::arch::is_x86_feature_detected!("avx512vl")
         {
             return Variant::Avx512;
         }
-        if chosen != Kernel::Baseline as u8 && avx2 {
+        if kernel != Kernel::Baseline && avx2 {
             return Variant::Avx2;
         }
     }
-    let _ = chosen;
+    let _ = kernel;
     Variant::Baseline
-}
-
-/// The lane loop variant evaluations use on this CPU: `"avx512"`, `"avx2"` or
-/// `"baseline"` (after any [`force_kernel`]). Not part of the stable API.
-#[doc(hidden)]
-pub fn kernel_variant() -> &'static str {
-    match variant() {
-        Variant::Avx512 => "avx512",
-        Variant::Avx2 => "avx2",
-        Variant::Baseline => "baseline",
-    }
 }
 
 /// Sums produced by the lane loop (body frame, before the factor -K).
@@ -134,6 +116,8 @@ pub(crate) struct LaneFrame {
     pub v_norm: f64,
     pub w_norm: f64,
     pub thr: f64,
+    /// Whether whole groups are summed in closed form (see [`EvalOptions`](crate::EvalOptions)).
+    pub group_sums: bool,
 }
 
 /// Runs the lane loop over the facet groups `groups` (of [`GROUP`] facets);
@@ -144,9 +128,10 @@ pub(crate) fn normal_law_lanes(
     facets: &FacetMesh,
     f: &LaneFrame,
     groups: Range<usize>,
+    kernel: Kernel,
     slow: &mut dyn FnMut(usize, &Pack, usize),
 ) -> LaneSums {
-    match variant() {
+    match variant(kernel) {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: variant() saw the CPU support the features the function is compiled for.
         Variant::Avx512 => unsafe { lanes_avx512(facets, f, groups, slow) },
@@ -205,7 +190,7 @@ fn lanes<const FUSED: bool>(
     let [vx, vy, vz] = f.v;
     let [wx, wy, wz] = f.w;
     let (h0, wn, thr) = (f.h0, f.w_norm, f.thr);
-    let use_sums = GROUP_SUMS.load(Ordering::Relaxed);
+    let use_sums = f.group_sums;
     // Sums: force (3), moment (3), fast, submerged, grouped, clipped facets.
     let mut total = [0.0f64; 10];
     let first = groups.start;

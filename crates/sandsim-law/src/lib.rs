@@ -15,7 +15,7 @@
 //!
 //! ```
 //! use nalgebra::{Isometry3, Vector3};
-//! use sandsim_law::{analytic, evaluate, BodyState, FacetMesh, Medium, TriMesh};
+//! use sandsim_law::{evaluate, BodyState, FacetMesh, Medium, TriMesh};
 //!
 //! let medium = Medium::default(); // the paper's glass beads, quasi-static term
 //! let radius = 0.0254;
@@ -26,27 +26,32 @@
 //!     Vector3::new(0.0, 0.0, -0.01),
 //! );
 //! let force = evaluate(&medium, &sphere, &state).wrench.force; // N, world frame
-//! let exact = analytic::sphere_force(medium.pressure_gradient(), radius, 0.02);
+//! // the closed form for a sphere submerged to z <= R: K pi (R - z/3) z^2
+//! let z = 0.02;
+//! let exact = medium.pressure_gradient() * std::f64::consts::PI * (radius - z / 3.0) * z * z;
 //! assert!((force.z / exact - 1.0).abs() < 1e-3);
 //! ```
 #![warn(missing_docs)]
 
-pub mod accuracy;
-pub mod analytic;
+mod clip;
+mod drag;
+mod evaluate;
 mod facets;
-pub mod impact;
+mod frame;
 mod kernel;
-#[doc(hidden)]
-pub use kernel::{force_group_sums, force_kernel, kernel_variant, Kernel};
 mod medium;
 pub mod mesh;
-pub mod validation;
+mod normal;
+mod tangential;
 mod wrench;
 
+pub use evaluate::{
+    evaluate, evaluate_with, try_evaluate, try_evaluate_with, EvalOptions, StateError,
+    NEUTRAL_TOLERANCE,
+};
 pub use facets::FacetMesh;
+pub use kernel::Kernel;
 pub use medium::{Effect, Effects, Law, Medium, MediumError, MediumParams};
 pub use mesh::{MeshError, MeshReport, TriMesh};
-pub use wrench::{
-    evaluate, set_parallel, try_evaluate, BodyState, EvalStats, Evaluation, StateError, Wrench,
-    NEUTRAL_TOLERANCE, PARALLEL_MIN_FACETS,
-};
+pub use normal::PARALLEL_MIN_FACETS;
+pub use wrench::{BodyState, EvalStats, Evaluation, Wrench};

@@ -302,13 +302,14 @@ impl Default for Medium {
 }
 
 impl Medium {
-    /// A medium with parameters `params` that differ from the validated
-    /// `base` only in their law or effects (which need no checking).
-    pub(crate) fn from_validated(params: MediumParams, base: &Medium) -> Medium {
+    /// The same medium under another law (a change of law needs no checking).
+    pub fn with_law(&self, law: Law) -> Medium {
         Medium {
-            params,
-            pressure_gradient: base.pressure_gradient,
-            drag_density: base.drag_density,
+            params: MediumParams {
+                law,
+                ..self.params.clone()
+            },
+            ..self.clone()
         }
     }
 

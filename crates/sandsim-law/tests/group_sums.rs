@@ -2,7 +2,7 @@
 //! wholly leading or trailing) gives the wrench and the counters of visiting
 //! every facet, to rounding, in any pose and twist.
 use nalgebra::{Isometry3, Vector3};
-use sandsim_law::{evaluate, force_group_sums, BodyState, FacetMesh, Medium, TriMesh};
+use sandsim_law::{evaluate, evaluate_with, BodyState, EvalOptions, FacetMesh, Medium, TriMesh};
 
 /// (name, mesh, size in m, extra depth of the body origin in m, least share
 /// of the facets that the states below sum by groups)
@@ -80,15 +80,20 @@ fn states(size: f64, extra: f64) -> Vec<BodyState> {
     out
 }
 
+/// Every facet through the lane loop.
+const FACET_BY_FACET: EvalOptions = EvalOptions {
+    kernel: sandsim_law::Kernel::Auto,
+    group_sums: false,
+    parallel: true,
+};
+
 #[test]
 fn group_sums_equal_the_facet_by_facet_wrench() {
     let medium = Medium::default();
     for (name, body, size, extra, share) in bodies() {
         let (mut grouped, mut visited) = (0, 0);
         for state in states(size, extra) {
-            force_group_sums(false);
-            let each = evaluate(&medium, &body, &state);
-            force_group_sums(true);
+            let each = evaluate_with(&medium, &body, &state, &FACET_BY_FACET);
             let sums = evaluate(&medium, &body, &state);
             assert_eq!(each.stats.grouped_facets, 0);
             assert!(!sums.stats.rejected);

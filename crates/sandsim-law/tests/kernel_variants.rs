@@ -1,13 +1,13 @@
 //! The compiled variants of the lane kernel (baseline, AVX2+FMA, and the
 //! run-time choice, AVX-512 here) give the same wrench up to rounding.
 use nalgebra::{Isometry3, Vector3};
-use sandsim_law::{evaluate, force_kernel, BodyState, FacetMesh, Kernel, Medium, TriMesh};
+use sandsim_law::{evaluate_with, BodyState, EvalOptions, FacetMesh, Kernel, Medium, TriMesh};
 
 #[test]
 fn variants_agree_to_rounding() {
     let medium = Medium::default();
     // A 2501-gon prism: 10 004 facets, not a multiple of 8, so the tail loop runs
-    // too. (The override is process-wide: this binary holds this one test.)
+    // too.
     let body = FacetMesh::new(TriMesh::prism(2501, 0.03, 0.06).unwrap()).unwrap();
     assert_ne!(body.len() % 8, 0);
     let states = [
@@ -27,10 +27,12 @@ fn variants_agree_to_rounding() {
     for state in states {
         let mut results = Vec::new();
         for kernel in [Kernel::Baseline, Kernel::Avx2, Kernel::Auto] {
-            force_kernel(kernel);
-            results.push(evaluate(&medium, &body, &state));
+            let options = EvalOptions {
+                kernel,
+                ..EvalOptions::default()
+            };
+            results.push(evaluate_with(&medium, &body, &state, &options));
         }
-        force_kernel(Kernel::Auto);
         let reference = results[2];
         for r in &results {
             assert_eq!(r.stats, reference.stats);

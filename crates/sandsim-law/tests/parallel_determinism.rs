@@ -3,7 +3,8 @@
 #![cfg(feature = "parallel")]
 use nalgebra::{Isometry3, Vector3};
 use sandsim_law::{
-    evaluate, set_parallel, BodyState, FacetMesh, Medium, TriMesh, PARALLEL_MIN_FACETS,
+    evaluate, evaluate_with, BodyState, EvalOptions, FacetMesh, Medium, TriMesh,
+    PARALLEL_MIN_FACETS,
 };
 
 #[test]
@@ -16,9 +17,11 @@ fn threads_do_not_change_the_wrench() {
         linear_velocity: Vector3::new(0.05, 0.02, -0.1),
         angular_velocity: Vector3::new(0.5, 2.0, 1.0),
     };
-    set_parallel(false);
-    let serial = evaluate(&medium, &body, &state);
-    set_parallel(true);
+    let one_thread = EvalOptions {
+        parallel: false,
+        ..EvalOptions::default()
+    };
+    let serial = evaluate_with(&medium, &body, &state, &one_thread);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(3)
         .build()

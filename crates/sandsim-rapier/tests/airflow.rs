@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use rapier3d::prelude::*;
-use sandsim_law::impact::LinearImpact;
+use sandsim_exact::impact::LinearImpact;
 use sandsim_law::Medium;
 use sandsim_rapier::GranularForces;
 

@@ -1,12 +1,12 @@
 //! Drops into the bed from h in {0, 5, 20, 50} cm, without drag and with C = 2,
 //! for the paper's flat cylinder and sphere: the simulated final depth agrees
-//! with the exact solution (sandsim_law::impact) within 0.5 % at dt = 1 ms and
+//! with the exact solution (sandsim_exact::impact) within 0.5 % at dt = 1 ms and
 //! 0.05 % at dt = 0.1 ms.
 mod common;
 
 use common::*;
 use rapier3d::prelude::*;
-use sandsim_law::impact::{LinearImpact, SphereDrag, SphereImpact};
+use sandsim_exact::impact::{LinearImpact, SphereDrag, SphereImpact};
 use sandsim_law::Medium;
 use sandsim_rapier::{staggered_velocity, GranularForces};
 

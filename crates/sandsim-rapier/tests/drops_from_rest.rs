@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use sandsim_law::impact::LinearImpact;
+use sandsim_exact::impact::LinearImpact;
 use sandsim_rapier::GranularForces;
 
 #[test]

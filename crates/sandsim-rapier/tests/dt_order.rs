@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use rapier3d::prelude::Vector;
-use sandsim_law::impact::LinearImpact;
+use sandsim_exact::impact::LinearImpact;
 use sandsim_law::Medium;
 use sandsim_rapier::{staggered_velocity, GranularForces};
 

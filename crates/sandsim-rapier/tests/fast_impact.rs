@@ -4,7 +4,7 @@ mod common;
 
 use common::*;
 use rapier3d::prelude::*;
-use sandsim_law::impact::LinearImpact;
+use sandsim_exact::impact::LinearImpact;
 use sandsim_law::{Effect, Effects, MediumParams};
 use sandsim_rapier::{staggered_velocity, GranularForces};
 

@@ -4,7 +4,8 @@
 use std::f32::consts::FRAC_PI_2;
 
 use rapier3d::prelude::*;
-use sandsim_law::{analytic, Medium};
+use sandsim_exact::analytic;
+use sandsim_law::Medium;
 use sandsim_rapier::GranularForces;
 
 /// Lowers `collider` (lowest point `lowest` below the body origin) at 1 cm/s

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use sandsim_law::impact::LinearImpact;
+use sandsim_exact::impact::LinearImpact;
 
 /// Returns (final depth of the bottom face, largest |v| and largest drift over
 /// the 10 s after it stopped).

@@ -1,7 +1,7 @@
 //! `sandsim bench`: what each digit of accuracy costs in time.
 //!
 //! Every error is computed against an exact value (closed forms, or exact
-//! integrals on the true surface: [`sandsim_law::accuracy`]), never typed in.
+//! integrals on the true surface: [`sandsim_exact::accuracy`]), never typed in.
 //! Every time is measured in this run on this machine, on one core unless a
 //! row says otherwise; ratios compare figures of the same run.
 //!
@@ -31,8 +31,11 @@ use std::time::{Duration, Instant};
 use anyhow::{anyhow, Context, Result};
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
-use sandsim_law::accuracy::{self, Case, ExactShape};
-use sandsim_law::{evaluate, BodyState, Effect, Effects, FacetMesh, Medium, MediumParams, TriMesh};
+use sandsim_exact::accuracy::{self, Case, ExactShape};
+use sandsim_law::{
+    evaluate, evaluate_with, BodyState, Effect, Effects, EvalOptions, FacetMesh, Medium,
+    MediumParams, TriMesh,
+};
 use sandsim_rapier::GranularForces;
 use serde_json::{json, Value};
 
@@ -440,13 +443,14 @@ fn kernel_section(quick: bool, python: Option<&Path>, out: &Path) -> Result<Kern
         ("tilted_spinning", &spinning),
     ] {
         let stats = evaluate(&medium, &body, state).stats;
-        let time = |groups: bool| {
-            sandsim_law::force_group_sums(groups);
-            let t = seconds_per_call(budget, || {
-                black_box(evaluate(&medium, &body, black_box(state)));
-            });
-            sandsim_law::force_group_sums(true);
-            t
+        let time = |group_sums: bool| {
+            let options = EvalOptions {
+                group_sums,
+                ..EvalOptions::default()
+            };
+            seconds_per_call(budget, || {
+                black_box(evaluate_with(&medium, &body, black_box(state), &options));
+            })
         };
         let (t_kernel, t_lanes) = (time(true), time(false));
         if name == "half_submerged" {
@@ -528,11 +532,13 @@ fn parallel_speedup(medium: &Medium, quick: bool) -> Result<Option<String>> {
         // machine comes and goes (steal time), and hits both alike.
         let mut rounds = Vec::new();
         for _ in 0..if quick { 1 } else { 7 } {
-            sandsim_law::set_parallel(false);
+            let one_thread = EvalOptions {
+                parallel: false,
+                ..EvalOptions::default()
+            };
             let serial = seconds_per_call(budget / 4, || {
-                black_box(evaluate(medium, &body, black_box(&half)));
+                black_box(evaluate_with(medium, &body, black_box(&half), &one_thread));
             });
-            sandsim_law::set_parallel(true);
             let par = seconds_per_call(budget / 4, || {
                 black_box(evaluate(medium, &body, black_box(&half)));
             });
@@ -674,7 +680,7 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let machine = format!(
         "machine: {cpu}, {cores} cores; kernel variant {}",
-        sandsim_law::kernel_variant()
+        sandsim_law::Kernel::Auto.variant()
     );
     let mut text = format!(
         "{machine}\nforce accuracy against cost (one core; errors against exact values):\n"

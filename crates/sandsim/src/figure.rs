@@ -138,8 +138,8 @@ fn parallel<T: Send>(
 
 /// Depth from which a lowering sample is compared: as in `sandsim validate`
 /// (shallower, few facets are submerged and the tessellation error grows).
-fn compared_from(intruder: &sandsim_law::analytic::Intruder) -> f64 {
-    use sandsim_law::analytic::Intruder;
+fn compared_from(intruder: &sandsim_exact::analytic::Intruder) -> f64 {
+    use sandsim_exact::analytic::Intruder;
     match *intruder {
         Intruder::Cylinder { .. } => 0.005,
         Intruder::Cone { height, .. } => 0.1 * height,

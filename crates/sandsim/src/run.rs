@@ -19,8 +19,8 @@ use nalgebra::{Point3, Vector3};
 use rapier3d::prelude::{
     ColliderBuilder, MassProperties, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, Vector,
 };
-use sandsim_law::analytic::Intruder;
-use sandsim_law::impact::{LinearImpact, SphereDrag, SphereImpact};
+use sandsim_exact::analytic::Intruder;
+use sandsim_exact::impact::{LinearImpact, SphereDrag, SphereImpact};
 use sandsim_law::{Effect, FacetMesh, Law, Medium};
 use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
 use sandsim_rapier::{staggered_velocity, GranularForces};

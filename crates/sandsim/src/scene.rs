@@ -8,7 +8,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use sandsim_law::accuracy::{resolution_for, ExactShape};
+use sandsim_exact::accuracy::{resolution_for, ExactShape};
 use sandsim_law::{Effect, Effects, FacetMesh, Law, Medium, MediumParams, TriMesh};
 use serde::Deserialize;
 
@@ -219,7 +219,7 @@ pub struct Body {
 }
 
 /// A resolution chosen for a force tolerance by
-/// [`sandsim_law::accuracy::resolution_for`]: the coarsest facet edge of its
+/// [`sandsim_exact::accuracy::resolution_for`]: the coarsest facet edge of its
 /// ladder whose largest relative force error over its check states (depths,
 /// tilts, oblique motion) is within the tolerance.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use sandsim_law::analytic::Intruder;
-use sandsim_law::validation::{
+use sandsim_exact::analytic::Intruder;
+use sandsim_exact::validation::{
     convergence_order, max_error, paper_intruders, sweep, PaperIntruder, Sample,
 };
 use sandsim_law::{Law, Medium, MediumParams};
@@ -54,7 +54,7 @@ pub fn run(out: &Path) -> Result<Report> {
     let mut rows = Vec::new();
     let mut normal_samples: Vec<(PaperIntruder, Vec<Sample>)> = Vec::new();
     for p in &intruders {
-        let facets = sandsim_law::validation::intruder_mesh(&p.intruder, p.edge_length)?.len();
+        let facets = sandsim_exact::validation::intruder_mesh(&p.intruder, p.edge_length)?.len();
         let normal = sweep(&medium, p, Law::Normal, p.edge_length)?;
         let tangential = sweep(&medium, p, Law::Tangential, p.edge_length)?;
         let coarse = sweep(
@@ -79,7 +79,7 @@ pub fn run(out: &Path) -> Result<Report> {
     writeln!(
         text,
         "validation resolution: facet edge = size/{:.0}; default scene resolution: size/{:.0}",
-        1.0 / sandsim_law::validation::VALIDATION_EDGE_FRACTION,
+        1.0 / sandsim_exact::validation::VALIDATION_EDGE_FRACTION,
         1.0 / DEFAULT_EDGE_FRACTION
     )?;
     writeln!(text)?;
@@ -147,7 +147,7 @@ pub fn run(out: &Path) -> Result<Report> {
     let json = json!({
         "passed": passed,
         "pressure_gradient": k,
-        "validation_edge_fraction": sandsim_law::validation::VALIDATION_EDGE_FRACTION,
+        "validation_edge_fraction": sandsim_exact::validation::VALIDATION_EDGE_FRACTION,
         "default_edge_fraction": DEFAULT_EDGE_FRACTION,
         "intruders": rows.iter().map(|r| json!({
             "name": r.label, "facets": r.facets, "normal_error": r.normal,

@@ -6,8 +6,8 @@ use std::path::Path;
 
 use sandsim::figure;
 use sandsim::scene::{self, Shape};
-use sandsim_law::analytic::Intruder;
-use sandsim_law::validation::paper_intruders;
+use sandsim_exact::analytic::Intruder;
+use sandsim_exact::validation::paper_intruders;
 
 #[test]
 fn lowering_worlds_hold_the_validation_intruders() {

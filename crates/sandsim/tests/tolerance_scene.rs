@@ -3,7 +3,7 @@
 //! run` reports it with the error it measured.
 use std::process::Command;
 
-use sandsim_law::accuracy::{resolution_for, ExactShape};
+use sandsim_exact::accuracy::{resolution_for, ExactShape};
 
 #[test]
 fn the_run_reports_the_chosen_facets() {

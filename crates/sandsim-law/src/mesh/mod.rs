@@ -80,6 +80,8 @@
 mod io;
 mod prepare;
 mod primitives;
+mod slivers;
+mod topology;
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};

@@ -1,7 +1,7 @@
-//! Integration tests of `sandsim_law::impact`: closed forms against exact special cases,
+//! Integration tests of `sandsim_exact::impact`: closed forms against exact special cases,
 //! an independent stable evaluation of `w(z)`, energy balance and the time-domain ODE.
 
-use sandsim_law::impact::*;
+use sandsim_exact::impact::*;
 use std::f64::consts::PI;
 
 const G: f64 = 9.81;

@@ -7,7 +7,7 @@
 //! depth <= 0 gives zero.
 //!
 //! ```
-//! use sandsim_law::analytic::Intruder;
+//! use sandsim_exact::analytic::Intruder;
 //! use sandsim_law::Law;
 //! let k = 35.0 * 0.40 * 1480.0 * 9.81;
 //! let cylinder = Intruder::Cylinder { radius: 0.0127, height: 0.1 };
@@ -17,7 +17,7 @@
 
 use std::f64::consts::PI;
 
-use crate::medium::Law;
+use sandsim_law::Law;
 
 /// `1 - 4/(3 pi)`: the offset of the sphere's tangential-law force, `(pi^2/2) K R^2 (z - C_T R)`.
 pub const SPHERE_TANGENTIAL_OFFSET: f64 = 1.0 - 4.0 / (3.0 * PI);

@@ -1,7 +1,7 @@
 //! At the validation resolution, the kernel reproduces the paper's closed forms
 //! for all fifteen intruders to 1e-4, and the error falls with order ~2 in the
 //! facet edge length.
-use sandsim_law::validation::{convergence_order, max_error, paper_intruders, sweep};
+use sandsim_exact::validation::{convergence_order, max_error, paper_intruders, sweep};
 use sandsim_law::{Law, Medium};
 
 #[test]

@@ -3,7 +3,7 @@
 //! and plots these; the test suite asserts them.
 //!
 //! ```
-//! use sandsim_law::validation::{paper_intruders, sweep};
+//! use sandsim_exact::validation::{paper_intruders, sweep};
 //! use sandsim_law::{Law, Medium};
 //! let sphere = paper_intruders().into_iter().find(|p| p.label == "sphere R=2.54cm").unwrap();
 //! let samples = sweep(&Medium::default(), &sphere, Law::Normal, sphere.edge_length).unwrap();
@@ -13,10 +13,10 @@
 use nalgebra::{Isometry3, Vector3};
 
 use crate::analytic::Intruder;
-use crate::facets::FacetMesh;
-use crate::medium::{Law, Medium};
-use crate::mesh::{MeshError, TriMesh};
-use crate::wrench::{evaluate, BodyState};
+use sandsim_law::FacetMesh;
+use sandsim_law::{evaluate, BodyState};
+use sandsim_law::{Law, Medium};
+use sandsim_law::{MeshError, TriMesh};
 
 /// Facet edge length of the validation meshes, as a fraction of the intruder's
 /// size (radius or cone base radius): at 1/150 every intruder agrees with its
@@ -134,10 +134,7 @@ pub fn sweep(
     edge_length: f64,
 ) -> Result<Vec<Sample>, MeshError> {
     let facets = intruder_mesh(&intruder.intruder, edge_length)?;
-    let mut params = medium.params().clone();
-    params.law = law;
-    // A validated medium stays valid when only the law changes.
-    let medium = Medium::from_validated(params, medium);
+    let medium = medium.with_law(law);
     let k = medium.pressure_gradient();
     let offset = intruder.intruder.lowest_offset();
     Ok(intruder

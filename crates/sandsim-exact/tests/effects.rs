@@ -4,10 +4,9 @@ mod common;
 
 use common::*;
 use nalgebra::Vector3;
-use sandsim_law::validation::intruder_mesh;
-use sandsim_law::{
-    analytic, analytic::Intruder, evaluate, Effect, Effects, Law, Medium, MediumParams,
-};
+use sandsim_exact::analytic::{self, Intruder};
+use sandsim_exact::validation::intruder_mesh;
+use sandsim_law::{evaluate, Effect, Effects, Law, Medium, MediumParams};
 
 fn medium(effects: Effects, airflow: f64) -> Medium {
     MediumParams {

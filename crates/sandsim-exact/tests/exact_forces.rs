@@ -2,8 +2,9 @@
 //! those exist, to an independent integral of a lying cylinder, and the
 //! faceted kernel converges to them at second order in the facet edge.
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
-use sandsim_law::accuracy::ExactShape;
-use sandsim_law::{analytic, evaluate, BodyState, FacetMesh, Medium};
+use sandsim_exact::accuracy::ExactShape;
+use sandsim_exact::analytic;
+use sandsim_law::{evaluate, BodyState, FacetMesh, Medium};
 
 fn state(
     shape: &ExactShape,
