@@ -34,3 +34,12 @@ pub fn isometry_to_rapier(iso: &Isometry3<f64>) -> Pose {
             .normalize(),
     )
 }
+
+/// The pose of a collider in its parent body's frame (identity for a
+/// collider without an offset).
+pub fn collider_offset(collider: &rapier3d::prelude::Collider) -> Isometry3<f64> {
+    collider
+        .position_wrt_parent()
+        .map(isometry_from_rapier)
+        .unwrap_or_else(Isometry3::identity)
+}

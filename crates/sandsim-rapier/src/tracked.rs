@@ -1,0 +1,45 @@
+//! What the plugin keeps per tracked collider and per body: the facet mesh,
+//! the culling sphere, and what the last step gave each.
+
+use rapier3d::prelude::{ColliderHandle, RigidBodyHandle, Vector};
+use sandsim_law::{EvalStats, FacetMesh, Wrench};
+
+use crate::predict::Before;
+use crate::reuse::ReuseKey;
+
+/// A tracked collider.
+pub(crate) struct Tracked {
+    pub(crate) collider: ColliderHandle,
+    pub(crate) body: RigidBodyHandle,
+    pub(crate) facets: FacetMesh,
+    /// Centre and radius of the facets' bounding sphere, collider frame, m,
+    /// in f32 for the quick culling test.
+    pub(crate) sphere: (Vector, f32),
+    /// Applied wrench of the last step (world frame, torque about the collider origin).
+    pub(crate) last: Option<Wrench>,
+    pub(crate) stats: EvalStats,
+}
+
+/// Tracked colliders of one body (indices into `tracked`).
+pub(crate) struct Group {
+    pub(crate) body: RigidBodyHandle,
+    pub(crate) members: Vec<usize>,
+    /// The body's granular wrench of the last step (world frame, torque about
+    /// its centre of mass); `None` if the body is gone or the step was rejected.
+    pub(crate) last: Option<Wrench>,
+    /// Whether `apply` left a granular force on the body in the last step (to
+    /// be reset once the body leaves the sand).
+    pub(crate) forced: bool,
+    /// The bits of everything the last evaluation depended on (`None` if the
+    /// last step did not evaluate the body).
+    pub(crate) key: Option<ReuseKey>,
+    /// Whether the body was culled in the last step (its colliders' read-back
+    /// is then already the zero wrench).
+    pub(crate) culled: bool,
+    /// Whether the free motion is predicted with the constraint wrench measured
+    /// over the last step ([`GranularForces::follow_constraints`]).
+    pub(crate) follow: bool,
+    /// The twist at the last `apply` and the granular wrench applied then
+    /// (about the centre of mass), for the measured constraint wrench.
+    pub(crate) before: Option<Before>,
+}
