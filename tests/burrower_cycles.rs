@@ -1,20 +1,15 @@
 //! The burrower (worlds/burrower.toml) digs deeper with every cycle until its
 //! ram's effort limit stalls it, and digs more slowly in stronger sand: with
 //! a higher alpha mu rho, or with a down-flow of air (U/Uc < 0).
-use sandsim::run::simulate;
-use sandsim_acceptance::{robot_scene, robot_table};
+use sandsim_acceptance::robot_scene;
+use sandsim_scene::simulate;
 
 /// Depth of the probe's tip (m) at the end of each of the 8 one-second cycles.
 fn dig(alpha: f64, airflow: f64) -> Vec<f64> {
-    let mut scene = robot_scene(
-        &robot_table("burrower"),
-        &format!("airflow = {airflow}"),
-        1e-3,
-        8.0,
-    );
-    let p = scene.medium.params().clone();
-    scene.medium = sandsim_law::MediumParams { alpha, ..p }.validate().unwrap();
-    let run = simulate(&scene, false).unwrap();
+    let mut scene = robot_scene("burrower", 1e-3, 8.0);
+    scene.medium.alpha = alpha;
+    scene.medium.airflow = airflow;
+    let run = simulate(&scene, &mut []).unwrap();
     let r = &run.robots[0];
     let probe = r.feet.iter().position(|f| f.link == "probe").unwrap();
     let depths: Vec<f64> = (1..=8)

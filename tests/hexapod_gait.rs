@@ -1,22 +1,17 @@
 //! The hexapod's tripod gait (worlds/hexapod.toml) carries it forward on the
 //! sand, and on a weaker medium (lower alpha mu rho, or an up-flow of air)
 //! its legs sink deeper.
-use sandsim::run::simulate;
-use sandsim_acceptance::{robot_scene, robot_table};
+use sandsim_acceptance::robot_scene;
+use sandsim_scene::simulate;
 
 /// Distance travelled (m), forward displacement (m) and the mean depth of the
 /// feet's lowest points over the run (m), on a medium of `alpha` with an
 /// air flow `airflow` (U/Uc).
 fn walk(alpha: f64, airflow: f64) -> (f64, f64, f64) {
-    let mut scene = robot_scene(
-        &robot_table("hexapod"),
-        &format!("airflow = {airflow}"),
-        1e-3,
-        5.0,
-    );
-    let p = scene.medium.params().clone();
-    scene.medium = sandsim_law::MediumParams { alpha, ..p }.validate().unwrap();
-    let run = simulate(&scene, false).unwrap();
+    let mut scene = robot_scene("hexapod", 1e-3, 5.0);
+    scene.medium.alpha = alpha;
+    scene.medium.airflow = airflow;
+    let run = simulate(&scene, &mut []).unwrap();
     let r = &run.robots[0];
     // Where the feet are in the sand: the deepest foot of each sample.
     let depth = r

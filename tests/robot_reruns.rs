@@ -1,17 +1,19 @@
 //! Two identical runs of a robot world give bit-identical outputs: the same
 //! summary, CSV files and plots, byte for byte.
-use sandsim::run::{simulate, write_outputs};
-use sandsim_acceptance::{robot_scene, robot_table};
+use sandsim::run::write_outputs;
+use sandsim_acceptance::robot_scene;
+use sandsim_scene::simulate;
 
 #[test]
 fn two_runs_of_the_trotting_quadruped_are_bit_identical() {
-    let scene = robot_scene(&robot_table("quadruped"), "", 1e-3, 2.0);
+    let scene = robot_scene("quadruped", 1e-3, 2.0);
+    let medium = scene.law_medium().unwrap();
     let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("robot_reruns");
     let _ = std::fs::remove_dir_all(&out);
     let mut files = Vec::new();
     for run in ["a", "b"] {
-        let result = simulate(&scene, false).unwrap();
-        let written = write_outputs(&result, &scene.medium, &out.join(run)).unwrap();
+        let result = simulate(&scene, &mut []).unwrap();
+        let written = write_outputs(&result, &medium, &out.join(run)).unwrap();
         files.push(written);
     }
     assert_eq!(files[0].len(), files[1].len());

@@ -3,14 +3,14 @@
 //! within 1 %, its base sinks slower than 0.1 mm/s, and its feet's forces do
 //! not chatter (standard deviation under 1 % of the mean over 1 s), at dt = 1 ms
 //! and 2 ms.
-use sandsim::run::simulate;
-use sandsim_acceptance::{robot_scene, standing_table};
+use sandsim_acceptance::standing_scene;
+use sandsim_scene::simulate;
 
 fn check(name: &str) {
     for dt in [1e-3, 2e-3] {
         // Released with its feet on the surface; 2 s to settle, then 1 s measured.
-        let scene = robot_scene(&standing_table(name), "", dt, 3.0);
-        let run = simulate(&scene, false).unwrap();
+        let scene = standing_scene(name, dt, 3.0);
+        let run = simulate(&scene, &mut []).unwrap();
         let robot = &run.robots[0];
         let weight = robot.mass * 9.81;
         let last: Vec<_> = robot

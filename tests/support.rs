@@ -24,30 +24,27 @@ pub fn worlds() -> Vec<PathBuf> {
     v
 }
 
-/// A scene of one robot on the paper's glass beads (alpha 35, mu 0.40, rho
-/// 1480 kg/m^3, quasi-static law), stepped at `dt` for `duration` s; `robot`
-/// is the `[[robots]]` table (TOML) and `medium` extra `[medium]` lines. The
-/// scene file is taken to be in `worlds/`, so `robots/...` paths resolve.
-pub fn robot_scene(robot: &str, medium: &str, dt: f64, duration: f64) -> sandsim::scene::Scene {
-    let text = format!(
-        "[simulation]\ntimestep = {dt}\nduration = {duration}\ngravity = [0.0, 0.0, -9.81]\n\n\
-         [medium]\nalpha = 35.0\nfriction = 0.40\ndensity = 1480.0\nsurface = 0.0\n{medium}\n\n{robot}\n"
-    );
-    sandsim::scene::parse(&text, &repo().join("worlds/test_robot.toml"))
-        .unwrap_or_else(|e| panic!("{e}\n{text}"))
+/// The example world `worlds/<name>.toml`, stepped at `dt` for `duration` s.
+pub fn robot_scene(name: &str, dt: f64, duration: f64) -> sandsim_scene::Scene {
+    let mut scene = sandsim_scene::load(repo().join(format!("worlds/{name}.toml")))
+        .unwrap_or_else(|e| panic!("{e}"));
+    scene.simulation.timestep = dt;
+    scene.simulation.duration = duration;
+    scene
 }
 
-/// The `[[robots]]` table of the example world `worlds/<name>.toml` (from
-/// its `[[robots]]` line to the end of the file).
-pub fn robot_table(name: &str) -> String {
-    let text = std::fs::read_to_string(repo().join(format!("worlds/{name}.toml"))).unwrap();
-    let at = text.find("[[robots]]").expect("a [[robots]] table");
-    text[at..].to_string()
+/// The example world's robot with its controller replaced by `hold` from the start.
+pub fn standing_scene(name: &str, dt: f64, duration: f64) -> sandsim_scene::Scene {
+    let mut scene = robot_scene(name, dt, duration);
+    scene.robots[0].controller = sandsim_scene::model::ControllerSpec::default();
+    scene
 }
 
-/// The example world's robot table with its controller replaced by `hold`.
-pub fn standing_table(name: &str) -> String {
-    let table = robot_table(name);
-    let at = table.find("[robots.controller]").unwrap_or(table.len());
-    format!("{}[robots.controller]\ntype = \"hold\"\n", &table[..at])
+/// A body's state at the start of its scene.
+pub fn initial_state(body: &sandsim_scene::model::Body) -> sandsim_law::BodyState {
+    sandsim_law::BodyState {
+        world_from_body: body.world_from_body(),
+        linear_velocity: body.velocity.vector(),
+        angular_velocity: body.angular_velocity.vector(),
+    }
 }

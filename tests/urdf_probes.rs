@@ -2,15 +2,16 @@
 //! velocity servo, feel the paper's quasi-static F(z) at every depth: the
 //! robot path (URDF feet, multibody joint, servo, constraint-following plugin)
 //! gives the law's force, as the plain kinematic bodies do.
-use sandsim::run::simulate;
-use sandsim::scene;
 use sandsim_exact::analytic::Intruder;
+use sandsim_scene::simulate;
 
 #[test]
 fn each_lowered_probe_feels_the_papers_force() {
-    let s = scene::load(&sandsim_acceptance::repo().join("worlds/probes_urdf.toml")).unwrap();
-    let run = simulate(&s, false).unwrap();
-    let k = s.medium.pressure_gradient();
+    let s =
+        sandsim_scene::load(sandsim_acceptance::repo().join("worlds/probes_urdf.toml")).unwrap();
+    let run = simulate(&s, &mut []).unwrap();
+    let medium = s.law_medium().unwrap();
+    let k = medium.pressure_gradient();
     for r in &run.robots {
         let intruder = match r.name.as_str() {
             "sphere" => Intruder::Sphere { radius: 0.0254 },
@@ -31,7 +32,7 @@ fn each_lowered_probe_feels_the_papers_force() {
         for w in pairs.by_ref() {
             // The force of a step was evaluated at the pose the step started from.
             let depth = w[0].feet[0].depth;
-            let exact = intruder.force(s.medium.law(), k, depth);
+            let exact = intruder.force(medium.law(), k, depth);
             worst = worst.max((w[1].feet[0].force.z / exact - 1.0).abs());
         }
         eprintln!(
@@ -52,16 +53,24 @@ fn each_lowered_probe_feels_the_papers_force() {
 fn at_its_initial_pose_a_probe_pressed_down_feels_the_papers_force() {
     // The cylinder probe's flat bottom 2 cm deep (rig at 0.13 m, the bottom
     // 0.15 m below it), as `sandsim force` reports it.
-    let table = "[[robots]]\nurdf = \"robots/probes/cylinder_probe.urdf\"\nposition = [0.0, 0.0, 0.13]\nfixed = true\nfeet = [\"probe\"]\n";
-    let s = sandsim_acceptance::robot_scene(table, "", 1e-3, 1.0);
-    let feet = s.robots[0].initial_feet(&s).unwrap();
-    let k = s.medium.pressure_gradient();
+    let mut s = sandsim_scene::Scene {
+        file: sandsim_acceptance::repo().join("worlds/cylinder_probe.toml"),
+        ..Default::default()
+    };
+    let mut probe =
+        sandsim_scene::model::Robot::new("robots/probes/cylinder_probe.urdf", &["probe"]);
+    probe.position = sandsim_scene::model::Vec3([0.0, 0.0, 0.13]);
+    probe.fixed = true;
+    s.robots.push(probe);
+    let wrenches = sandsim_scene::initial_wrenches(&s).unwrap();
+    let medium = s.law_medium().unwrap();
+    let k = medium.pressure_gradient();
     let exact = Intruder::Cylinder {
         radius: 0.0127,
         height: 0.1,
     }
-    .force(s.medium.law(), k, 0.02);
-    let f = feet[0].wrench.force;
+    .force(medium.law(), k, 0.02);
+    let f = nalgebra::Vector3::from(wrenches.robots[0].feet[0].force);
     eprintln!(
         "probe pressed 2 cm deep: {:.6e} N against {exact:.6e} N",
         f.z

@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 pub mod bridge;
+pub mod link;
 pub mod msg;
 pub mod netns;
 pub mod record;

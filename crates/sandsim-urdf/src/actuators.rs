@@ -19,8 +19,9 @@ use rapier3d::prelude::{JointAxis, MotorModel, MultibodyJointHandle, PhysicsWorl
 use crate::urdf_rs::JointType;
 use crate::{RobotDescription, RobotHandles};
 
-/// Gains of a PD joint servo.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Gains of a PD joint servo (a scene's `gains = { stiffness, damping }`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Gains {
     /// Stiffness: N m/rad (revolute) or N/m (prismatic).
     pub stiffness: f64,

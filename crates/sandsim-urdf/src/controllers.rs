@@ -23,123 +23,7 @@ use std::f64::consts::TAU;
 use rapier3d::prelude::PhysicsWorld;
 
 use crate::actuators::{Actuators, Command};
-
-/// A built-in open-loop controller, with the joints it moves: `J` names a
-/// joint, by default an index into [`Actuators::drives`] (a scene names them
-/// by URDF joint name, `Gait<String>`, and [`Gait::map`] turns one into the
-/// other).
-#[derive(Clone, Debug, PartialEq)]
-pub enum Gait<J = usize> {
-    /// Every joint holds its initial position.
-    Hold,
-    /// RHex tripod gait.
-    Tripod {
-        /// Period of one leg turn, s.
-        period: f64,
-        /// Angle swept during stance, rad (centred on the initial angle).
-        stance_sweep: f64,
-        /// Fraction of the period spent in stance, in (0, 1).
-        duty: f64,
-        /// The legs of the first tripod (drives).
-        tripod_a: Vec<J>,
-        /// The legs of the second tripod, half a period later.
-        tripod_b: Vec<J>,
-        /// +1 or -1: the sense of rotation that drives the robot forward.
-        direction: f64,
-    },
-    /// Quadruped trot.
-    Trot {
-        /// Period of a stride, s.
-        period: f64,
-        /// Hip swing amplitude, rad.
-        hip_amplitude: f64,
-        /// Knee flexion at the top of the swing, rad.
-        knee_lift: f64,
-        /// Hip and knee drives of the first diagonal pair: `(hip, knee)`.
-        pair_a: Vec<(J, J)>,
-        /// Of the second pair, half a period later.
-        pair_b: Vec<(J, J)>,
-    },
-    /// The given drives at a constant velocity (rad/s or m/s).
-    Velocity {
-        /// The drives.
-        drives: Vec<J>,
-        /// Their velocity.
-        velocity: f64,
-    },
-    /// Burrowing cycle of a ram.
-    Burrow {
-        /// The ram's drive (a prismatic joint whose positive direction digs).
-        ram: J,
-        /// How far each push asks to go beyond where the last one got, m.
-        stroke: f64,
-        /// Period of a cycle, s.
-        period: f64,
-        /// Fraction of the period spent pushing, in (0, 1].
-        push: f64,
-    },
-}
-
-impl<J> Gait<J> {
-    /// The same gait with every joint turned by `f` (e.g. a name into a
-    /// drive index); the first error stops it.
-    pub fn map<K, E>(&self, mut f: impl FnMut(&J) -> Result<K, E>) -> Result<Gait<K>, E> {
-        let mut all = |v: &[J]| v.iter().map(&mut f).collect::<Result<Vec<K>, E>>();
-        Ok(match self {
-            Gait::Hold => Gait::Hold,
-            Gait::Tripod {
-                period,
-                stance_sweep,
-                duty,
-                tripod_a,
-                tripod_b,
-                direction,
-            } => Gait::Tripod {
-                period: *period,
-                stance_sweep: *stance_sweep,
-                duty: *duty,
-                tripod_a: all(tripod_a)?,
-                tripod_b: all(tripod_b)?,
-                direction: *direction,
-            },
-            Gait::Trot {
-                period,
-                hip_amplitude,
-                knee_lift,
-                pair_a,
-                pair_b,
-            } => {
-                let mut pairs = |v: &[(J, J)]| {
-                    v.iter()
-                        .map(|(h, k)| Ok((f(h)?, f(k)?)))
-                        .collect::<Result<Vec<_>, E>>()
-                };
-                Gait::Trot {
-                    period: *period,
-                    hip_amplitude: *hip_amplitude,
-                    knee_lift: *knee_lift,
-                    pair_a: pairs(pair_a)?,
-                    pair_b: pairs(pair_b)?,
-                }
-            }
-            Gait::Velocity { drives, velocity } => Gait::Velocity {
-                drives: all(drives)?,
-                velocity: *velocity,
-            },
-            Gait::Burrow {
-                ram,
-                stroke,
-                period,
-                push,
-            } => Gait::Burrow {
-                ram: f(ram)?,
-                stroke: *stroke,
-                period: *period,
-                push: *push,
-            },
-        })
-    }
-}
+use crate::gait::Gait;
 
 /// A gait bound to a robot's actuators.
 #[derive(Clone, Debug)]
@@ -272,8 +156,8 @@ impl Controller {
                     }
                 }
             }
-            Gait::Velocity { drives, velocity } => {
-                for &i in drives {
+            Gait::Velocity { joints, velocity } => {
+                for &i in joints {
                     if let Some(d) = actuators.drives.get_mut(i) {
                         d.command = Command::Velocity(*velocity);
                     }

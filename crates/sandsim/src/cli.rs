@@ -3,13 +3,14 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Context;
 use clap::{Parser, Subcommand};
-use sandsim_law::{try_evaluate, BodyState};
-use serde_json::json;
+use sandsim_scene::model::Ros2;
+use sandsim_scene::SceneError;
 
-use crate::scene::{self, SceneError};
-use crate::{bench, figure, run, validate};
+use crate::assets::DefaultWorld;
+use crate::run::{run_world, RunOptions};
+use crate::{bench, figure, text, validate};
 
 /// Granular ground for robot simulation: the resistive force of Brzinski,
 /// Mayor & Durian (PRL 2013) on triangulated bodies. SI units, z up.
@@ -127,7 +128,16 @@ impl From<std::io::Error> for Failure {
 pub fn run(cli: Cli) -> Result<bool, Failure> {
     match cli.command {
         Some(Command::Force { world, json }) => force(&world, json).map(|()| true),
-        Some(Command::Validate { out, json }) => run_validate(&out, json),
+        Some(Command::Validate { out, json }) => {
+            let report = validate::run(&out)?;
+            print_report(
+                json.then_some(&report.json),
+                &report.text,
+                &format!("plots and validate.json written to {}/", out.display()),
+                &report.written,
+            )?;
+            Ok(report.passed)
+        }
         Some(Command::Bench {
             out,
             json,
@@ -168,58 +178,59 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             ros2,
             record,
         }) => {
-            let mut scene = scene::load(&world)?;
-            if record.is_some() && scene.robots.is_empty() {
-                return Err(Failure::Input(format!(
-                    "{}: --record: the recording holds robots' feet and joints: this world has no [[robots]]",
+            let scene = sandsim_scene::load(&world)?;
+            let no_robots = |flag: &str, what: &str| {
+                Failure::Input(format!(
+                    "{}: {flag}: the {what} robots' feet and joints: this world has no [[robots]]",
                     world.display()
-                )));
+                ))
+            };
+            if record.is_some() && scene.robots.is_empty() {
+                return Err(no_robots("--record", "recording holds"));
             }
-            scene.record = record;
-            if ros2 && scene.ros2.is_none() {
-                if scene.robots.is_empty() {
-                    return Err(Failure::Input(format!(
-                        "{}: --ros2: the bridge publishes robots' feet and joints: this world has no [[robots]]",
-                        world.display()
-                    )));
+            // The world's [ros2] table, or with --ros2 its defaults.
+            let bridge = match (&scene.ros2, ros2) {
+                (Some(table), _) => Some(table.clone()),
+                (None, true) if scene.robots.is_empty() => {
+                    return Err(no_robots("--ros2", "bridge publishes"))
                 }
-                scene.ros2 = Some(scene::Ros2::default());
-            }
+                (None, true) => Some(Ros2::default()),
+                (None, false) => None,
+            };
             let out = out.unwrap_or_else(|| default_out(&world));
-            run_world(&scene, &world.display().to_string(), &out, json).map(|()| true)
+            run_world(
+                &scene,
+                &RunOptions {
+                    label: &world.display().to_string(),
+                    out: &out,
+                    json,
+                    ros2: bridge,
+                    record: record.as_deref(),
+                },
+            )
+            .map(|()| true)
         }
         None => {
             // The built-in default world: the hexapod walking on sand.
-            // Its robot is found from the source tree's worlds/ folder, or
-            // else from ./worlds (a binary run elsewhere says what it missed).
-            let built = Path::new(DEFAULT_WORLD_PATH);
-            let path = if built.exists() {
-                built.to_path_buf()
-            } else {
-                PathBuf::from("worlds/hexapod.toml")
-            };
-            let scene = scene::parse(DEFAULT_WORLD, &path)?;
+            let world = DefaultWorld::write()?;
+            let scene = sandsim_scene::load(&world.path)?;
             run_world(
                 &scene,
-                "built-in hexapod world (worlds/hexapod.toml)",
-                &PathBuf::from("out/hexapod"),
-                false,
+                &RunOptions {
+                    label: "built-in hexapod world (worlds/hexapod.toml)",
+                    out: Path::new("out/hexapod"),
+                    json: false,
+                    ros2: None,
+                    record: None,
+                },
             )
             .map(|()| true)
         }
     }
 }
 
-/// The world bare `sandsim` runs: the RHex-style hexapod's tripod gait.
-pub const DEFAULT_WORLD: &str = include_str!("../../../worlds/hexapod.toml");
-
-/// Where the default world lives in the source tree (its robots are found
-/// from there).
-pub const DEFAULT_WORLD_PATH: &str =
-    concat!(env!("CARGO_MANIFEST_DIR"), "/../../worlds/hexapod.toml");
-
 /// `out/<stem of the world file>`.
-fn default_out(world: &std::path::Path) -> PathBuf {
+fn default_out(world: &Path) -> PathBuf {
     let stem = world
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -227,27 +238,8 @@ fn default_out(world: &std::path::Path) -> PathBuf {
     PathBuf::from("out").join(stem)
 }
 
-fn run_world(
-    scene: &scene::Scene,
-    label: &str,
-    out: &std::path::Path,
-    json: bool,
-) -> Result<(), Failure> {
-    let result = run::simulate(scene, true)?;
-    let written = run::write_outputs(&result, &scene.medium, out)?;
-    print_report(
-        json.then(|| result.summary()).as_ref(),
-        &run::summary_text(&result, label),
-        &format!(
-            "summary, trajectories and plots written to {}/",
-            out.display()
-        ),
-        &written,
-    )
-}
-
 /// Prints `json` if given, else `text`, `heading` and the files written.
-fn print_report(
+pub fn print_report(
     json: Option<&serde_json::Value>,
     text: &str,
     heading: &str,
@@ -271,101 +263,23 @@ fn print_report(
     Ok(())
 }
 
-fn run_validate(out: &std::path::Path, json: bool) -> Result<bool, Failure> {
-    let report = validate::run(out)?;
-    print_report(
-        json.then_some(&report.json),
-        &report.text,
-        &format!("plots and validate.json written to {}/", out.display()),
-        &report.written,
-    )?;
-    Ok(report.passed)
-}
-
-fn force(world: &std::path::Path, json: bool) -> Result<(), Failure> {
-    let scene = scene::load(world)?;
-    let mut out = Vec::new();
-    for body in &scene.bodies {
-        let facets = body.facets(&scene.file)?;
-        let state = BodyState {
-            world_from_body: body.world_from_body,
-            linear_velocity: body.velocity,
-            angular_velocity: body.angular_velocity,
-        };
-        let e = try_evaluate(&scene.medium, &facets, &state).map_err(|err| {
-            Failure::Input(format!("{}: {}: {err}", scene.file.display(), body.field()))
-        })?;
-        out.push((body.name.clone(), e, facets.len()));
-    }
-    let mut robots = Vec::new();
-    for robot in &scene.robots {
-        robots.push((robot.name.clone(), robot.initial_feet(&scene)?));
-    }
+/// `sandsim force`: the initial wrenches as JSON or text.
+fn force(world: &Path, json: bool) -> Result<(), Failure> {
+    let scene = sandsim_scene::load(world)?;
+    let wrenches = sandsim_scene::initial_wrenches(&scene)?;
     let mut stdout = std::io::stdout().lock();
     if json {
-        let v3 = |v: &nalgebra::Vector3<f64>| json!([v.x, v.y, v.z]);
-        let robots: Vec<_> = robots
-            .iter()
-            .map(|(name, feet)| {
-                json!({
-                    "name": name,
-                    "feet": feet.iter().map(|f| json!({
-                        "link": f.link,
-                        "force": v3(&f.wrench.force),
-                        "torque": v3(&f.wrench.torque),
-                        "facets": f.facets,
-                        "submerged_facets": f.submerged,
-                    })).collect::<Vec<_>>(),
-                })
-            })
-            .collect();
-        let bodies: Vec<_> = out
-            .iter()
-            .map(|(name, e, n)| {
-                json!({
-                    "name": name,
-                    "force": [e.wrench.force.x, e.wrench.force.y, e.wrench.force.z],
-                    "torque": [e.wrench.torque.x, e.wrench.torque.y, e.wrench.torque.z],
-                    "facets": n,
-                    "submerged_facets": e.stats.submerged_facets,
-                })
-            })
-            .collect();
         writeln!(
             stdout,
             "{}",
-            serde_json::to_string_pretty(&json!({ "bodies": bodies, "robots": robots }))
-                .context("json")?
+            serde_json::to_string_pretty(&wrenches).context("json")?
         )?;
     } else {
-        writeln!(
+        write!(
             stdout,
-            "{}: granular wrench at the initial state (world frame; torque about the body origin)",
-            world.display()
+            "{}",
+            text::wrenches_text(&world.display().to_string(), &wrenches)
         )?;
-        for (name, e, n) in &out {
-            let f = e.wrench.force;
-            let t = e.wrench.torque;
-            writeln!(
-                stdout,
-                "  {name}: F = [{:.6}, {:.6}, {:.6}] N, T = [{:.6}, {:.6}, {:.6}] N m, {} of {n} facets submerged",
-                f.x, f.y, f.z, t.x, t.y, t.z, e.stats.submerged_facets
-            )?;
-        }
-        for (name, feet) in &robots {
-            writeln!(
-                stdout,
-                "  robot {name} (initial pose, each foot pressed straight down; torque about the link origin):"
-            )?;
-            for foot in feet {
-                let (f, t) = (foot.wrench.force, foot.wrench.torque);
-                writeln!(
-                    stdout,
-                    "    {}: F = [{:.6}, {:.6}, {:.6}] N, T = [{:.6}, {:.6}, {:.6}] N m, {} of {} facets submerged",
-                    foot.link, f.x, f.y, f.z, t.x, t.y, t.z, foot.submerged, foot.facets
-                )?;
-            }
-        }
     }
     Ok(())
 }

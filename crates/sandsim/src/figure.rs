@@ -1,5 +1,6 @@
 //! `sandsim figure N`: the paper's figures from simulations of the worlds in
-//! `worlds/paper/` (built into the program, so it runs from any folder).
+//! `worlds/paper/` (built into the program, so it runs from any folder:
+//! [`crate::assets`]).
 //!
 //! - Figure 1: quasi-static lowering of the fifteen intruders at U/Uc = 0,
 //!   the force read back from rapier against depth, over the closed forms.
@@ -16,50 +17,15 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use sandsim_law::Medium;
 use serde_json::{json, Value};
 
+use sandsim_scene::{Recording, Scene};
+
+use crate::assets::{IMPACT_WORLDS, LOWERING_WORLDS};
 use crate::cli::Failure;
 use crate::plot::{xy_plot, Series};
-use crate::run::{self, RunResult};
-use crate::scene::{self, Scene};
-
-/// The lowering worlds with their U/Uc.
-pub const LOWERING_WORLDS: [(f64, &str, &str); 4] = [
-    (
-        -0.5,
-        "worlds/paper/lowering_u-0.5.toml",
-        include_str!("../../../worlds/paper/lowering_u-0.5.toml"),
-    ),
-    (
-        0.0,
-        "worlds/paper/lowering_u0.toml",
-        include_str!("../../../worlds/paper/lowering_u0.toml"),
-    ),
-    (
-        0.5,
-        "worlds/paper/lowering_u0.5.toml",
-        include_str!("../../../worlds/paper/lowering_u0.5.toml"),
-    ),
-    (
-        0.8,
-        "worlds/paper/lowering_u0.8.toml",
-        include_str!("../../../worlds/paper/lowering_u0.8.toml"),
-    ),
-];
-
-/// The impact worlds.
-pub const IMPACT_WORLDS: [(&str, &str, &str); 2] = [
-    (
-        "sphere",
-        "worlds/paper/impact_sphere.toml",
-        include_str!("../../../worlds/paper/impact_sphere.toml"),
-    ),
-    (
-        "cylinder",
-        "worlds/paper/impact_cylinder.toml",
-        include_str!("../../../worlds/paper/impact_cylinder.toml"),
-    ),
-];
+use crate::run::sim_failure;
 
 /// The airflows of figure 3, U/Uc.
 pub const FIGURE3_AIRFLOWS: [f64; 9] = [-1.0, -0.5, 0.0, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95];
@@ -87,24 +53,25 @@ pub struct FigureReport {
     pub passed: bool,
 }
 
-fn built_in(path: &str, text: &str) -> Result<Scene, Failure> {
-    Ok(scene::parse(
+/// A built-in world, named `<path> (built in)` in errors.
+pub fn built_in(path: &str, text: &str) -> Result<Scene, Failure> {
+    Ok(sandsim_scene::parse(
         text,
-        &PathBuf::from(format!("{path} (built in)")),
+        PathBuf::from(format!("{path} (built in)")),
     )?)
 }
 
-/// The scene with its airflow replaced by `airflow` (U/Uc).
+/// The scene with its airflow replaced by `airflow` (U/Uc), validated.
 pub fn with_airflow(scene: &Scene, airflow: f64) -> Result<Scene, Failure> {
-    let mut params = scene.medium.params().clone();
-    params.airflow = airflow;
-    let medium = params
-        .validate()
-        .map_err(|e| Failure::Input(format!("{}: medium.airflow: {e}", scene.file.display())))?;
-    Ok(Scene {
-        medium,
-        ..scene.clone()
-    })
+    let mut scene = scene.clone();
+    scene.medium.airflow = airflow;
+    scene.validate()?;
+    Ok(scene)
+}
+
+/// Simulates `scene` to its duration.
+pub fn simulate(scene: &Scene) -> Result<Recording, Failure> {
+    sandsim_scene::simulate(scene, &mut []).map_err(|e| sim_failure(&scene.file, e))
 }
 
 /// Runs `jobs` on up to two threads (the machines we target have two cores).
@@ -163,13 +130,9 @@ type Curve = (String, f64, Vec<(f64, f64)>, Vec<(f64, f64)>);
 
 /// Worst relative error of each body's lowering curve, with the curve's
 /// computed and analytic points scaled by `1 / (1 - U/Uc)` if `scaled`.
-fn lowering_points(result: &RunResult, scene: &Scene, scaled: bool) -> Vec<Curve> {
-    let k = scene.medium.pressure_gradient();
-    let factor = if scaled {
-        scene.medium.airflow_factor()
-    } else {
-        1.0
-    };
+fn lowering_points(result: &Recording, medium: &Medium, scaled: bool) -> Vec<Curve> {
+    let k = medium.pressure_gradient();
+    let factor = if scaled { medium.airflow_factor() } else { 1.0 };
     result
         .bodies
         .iter()
@@ -184,7 +147,7 @@ fn lowering_points(result: &RunResult, scene: &Scene, scaled: bool) -> Vec<Curve
                 if s.force_depth < 0.0 {
                     continue;
                 }
-                let exact = intruder.force(scene.medium.law(), k, s.force_depth);
+                let exact = intruder.force(medium.law(), k, s.force_depth);
                 if s.force_depth >= from && exact > 0.0 {
                     worst = worst.max((s.force.z / exact - 1.0).abs());
                 }
@@ -196,7 +159,7 @@ fn lowering_points(result: &RunResult, scene: &Scene, scaled: bool) -> Vec<Curve
             let analytic = (0..=100)
                 .map(|j| {
                     let z = max * j as f64 / 100.0;
-                    (z, intruder.force(scene.medium.law(), k, z) / factor)
+                    (z, intruder.force(medium.law(), k, z) / factor)
                 })
                 .collect();
             Some((b.name.clone(), worst, computed, analytic))
@@ -221,9 +184,9 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
         .collect::<Result<Vec<_>, _>>()?;
     let jobs = scenes
         .iter()
-        .map(|s| Box::new(move || run::simulate(s, false)) as Box<dyn FnOnce() -> _ + Send>)
+        .map(|s| Box::new(move || simulate(s)) as Box<dyn FnOnce() -> _ + Send>)
         .collect();
-    let results: Vec<RunResult> = parallel(jobs)?;
+    let results: Vec<Recording> = parallel(jobs)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut text = format!(
         "Figure {number}: quasi-static lowering of the fifteen intruders{}\n",
@@ -241,8 +204,9 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
     let mut passed = true;
     let mut plots: std::collections::BTreeMap<&str, Vec<Series>> = Default::default();
     for (((airflow, _, _), scene), result) in worlds.iter().zip(&scenes).zip(&results) {
+        let medium = scene.law_medium()?;
         for (index, (name, worst, computed, analytic)) in
-            lowering_points(result, scene, number == 2)
+            lowering_points(result, &medium, number == 2)
                 .into_iter()
                 .enumerate()
         {
@@ -336,12 +300,12 @@ pub fn impact_points(airflows: &[f64]) -> Result<Vec<ImpactPoint>, Failure> {
     }
     let jobs = scenes
         .iter()
-        .map(|(_, _, s)| Box::new(move || run::simulate(s, false)) as Box<dyn FnOnce() -> _ + Send>)
+        .map(|(_, _, s)| Box::new(move || simulate(s)) as Box<dyn FnOnce() -> _ + Send>)
         .collect();
-    let results: Vec<RunResult> = parallel(jobs)?;
+    let results: Vec<Recording> = parallel(jobs)?;
     let mut points = Vec::new();
     for ((shape, u, scene), result) in scenes.iter().zip(results) {
-        for (body, b) in scene.bodies.iter().zip(result.bodies) {
+        for (index, (body, b)) in scene.bodies.iter().zip(result.bodies).enumerate() {
             let exact = b.exact_final_depth.ok_or_else(|| {
                 Failure::Runtime(anyhow::anyhow!(
                     "{}: {}: no exact solution for this body",
@@ -349,13 +313,12 @@ pub fn impact_points(airflows: &[f64]) -> Result<Vec<ImpactPoint>, Failure> {
                     body.name
                 ))
             })?;
-            let facets = body.facets(&scene.file)?;
-            let down = body.world_from_body.rotation.inverse() * -nalgebra::Vector3::z();
-            let lowest = body.world_from_body.translation.vector.z - facets.support(&down);
+            let facets = sandsim_scene::body_facets(scene, index)?;
+            let lowest = sandsim_scene::lowest_point(&facets, &body.world_from_body());
             points.push(ImpactPoint {
                 shape: shape.to_string(),
                 body: body.name.clone(),
-                height: lowest - scene.medium.surface(),
+                height: lowest - scene.medium.surface,
                 airflow: *u,
                 simulated: b.final_depth,
                 exact,
@@ -413,15 +376,12 @@ pub fn impact(out: &Path, airflows: &[f64]) -> Result<FigureReport, Failure> {
             });
             // The exact curve on a fine grid of U/Uc.
             let body_index = bodies.iter().position(|b| b == name).unwrap_or(0);
-            let facets = base.bodies[body_index].facets(&base.file)?;
+            let facets = sandsim_scene::body_facets(&base, body_index)?;
             let mut exact = Vec::new();
             for j in 0..=78 {
                 let u = -1.0 + 1.95 * j as f64 / 78.0;
                 let scene = with_airflow(&base, u)?;
-                let body = &scene.bodies[body_index];
-                if let Some(d) = run::upright_intruder(body).and_then(|i| {
-                    run::exact_depth(&scene, body, &i, body.mass.unwrap_or(0.0), &facets)
-                }) {
+                if let Some(d) = sandsim_scene::exact_final_depth(&scene, body_index, &facets)? {
                     exact.push((u, d));
                 }
             }

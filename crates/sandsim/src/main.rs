@@ -2,6 +2,7 @@
 use std::process::ExitCode;
 
 use clap::Parser;
+
 use sandsim::cli::{run, Cli, Failure};
 
 fn main() -> ExitCode {

@@ -13,7 +13,7 @@ use sandsim_law::{Law, Medium, MediumParams};
 use serde_json::json;
 
 use crate::plot::{xy_plot, Series};
-use crate::scene::DEFAULT_EDGE_FRACTION;
+use sandsim_scene::DEFAULT_EDGE_FRACTION;
 
 /// Largest relative force error allowed at the validation resolution.
 pub const FORCE_TOLERANCE: f64 = 1e-4;

@@ -4,7 +4,7 @@
 //! gravity 1e-3 m/s^2: the same free 12-degree-of-freedom multibody and
 //! controller, every leg culled by the plugin), measured in the same run.
 //!
-//! `cargo bench -p sandsim --bench hexapod`
+//! `cargo bench -p sandsim-scene --bench hexapod`
 //!
 //! Each round simulates 1 s and 3 s of tripod gait (from t = 0) in both
 //! worlds, interleaved; the cost of a step is the difference of the two
@@ -16,26 +16,20 @@
 //! ratios to the 4-substep walking rate of the same round.
 use std::time::Instant;
 
-use sandsim::run::simulate;
-use sandsim::scene;
+use sandsim_scene::model::Vec3;
+use sandsim_scene::{simulate, Scene};
 
-fn world(in_air: bool, seconds: f64, substeps: usize) -> scene::Scene {
+fn world(in_air: bool, seconds: f64, substeps: u32) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
-    let mut text = std::fs::read_to_string(&path).unwrap();
-    text = text.replace("duration = 5.0 ", &format!("duration = {seconds} "));
-    text = text.replace("start = 0.5 ", "start = 0.0 ");
-    text = text.replace(
-        "timestep = 0.001 ",
-        &format!("substeps = {substeps}\ntimestep = 0.001 "),
-    );
+    let mut scene = sandsim_scene::load(&path).unwrap();
+    scene.simulation.duration = seconds;
+    scene.simulation.substeps = substeps;
+    scene.robots[0].controller.start = 0.0;
     if in_air {
-        text = text.replace("position = [0.0, 0.0, 0.16]", "position = [0.0, 0.0, 5.0]");
-        text = text.replace(
-            "gravity = [0.0, 0.0, -9.81]",
-            "gravity = [0.0, 0.0, -0.001]",
-        );
+        scene.robots[0].position = Vec3([0.0, 0.0, 5.0]);
+        scene.simulation.gravity = Vec3([0.0, 0.0, -0.001]);
     }
-    scene::parse(&text, &path).unwrap()
+    scene
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -51,20 +45,28 @@ fn main() {
     let air = [world(true, 1.0, 4), world(true, 3.0, 4)];
     let walk1 = [world(false, 1.0, 1), world(false, 3.0, 1)];
     let air1 = [world(true, 1.0, 1), world(true, 3.0, 1)];
-    let facets: usize = walk[0].robots[0]
-        .description
-        .feet
-        .iter()
-        .map(|f| f.parts.iter().map(|p| p.triangles.len()).sum::<usize>())
-        .sum();
+    let facets: usize = {
+        let sim = sandsim_scene::Sim::build(&walk[0]).unwrap();
+        let feet = sim.robots()[0].feet();
+        feet.iter()
+            .map(|f| {
+                let body = &sim.world().bodies[f.body];
+                body.colliders()
+                    .iter()
+                    .filter_map(|c| sim.granular().facets(*c))
+                    .map(|m| m.len())
+                    .sum::<usize>()
+            })
+            .sum()
+    };
     // Steps per second of stepping alone: (steps of the long run - steps of
     // the short one) / (time of the long run - time of the short one).
-    let rate = |worlds: &[scene::Scene; 2]| {
+    let rate = |worlds: &[Scene; 2]| {
         let mut steps = [0.0; 2];
         let mut times = [0.0; 2];
         for (k, w) in worlds.iter().enumerate() {
             let t = Instant::now();
-            steps[k] = simulate(w, false).unwrap().steps as f64;
+            steps[k] = simulate(w, &mut []).unwrap().steps as f64;
             times[k] = t.elapsed().as_secs_f64();
         }
         (steps[1] - steps[0]) / (times[1] - times[0])

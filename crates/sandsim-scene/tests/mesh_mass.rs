@@ -3,9 +3,6 @@
 //! L-shaped prism has its centre of mass inside the L.
 use std::path::Path;
 
-use sandsim::run::scene_world;
-use sandsim::scene;
-
 /// An L-shaped prism, 1 cm units: the L (0,0) (2,0) (2,1) (1,1) (1,2) (0,2)
 /// extruded from z = 0 to 1, as OBJ (polygons, outward winding).
 fn l_prism_obj() -> String {
@@ -43,9 +40,9 @@ fn a_mesh_body_has_the_mass_properties_of_its_mesh() {
         "[[bodies]]\nname = \"l\"\nshape = \"mesh\"\nmesh = \"l.obj\"\nmass = 0.3\nposition = [0.0, 0.0, 0.5]\n",
     )
     .unwrap();
-    let s = scene::load(&world).unwrap();
-    let w = scene_world(&s).unwrap();
-    let rb = &w.world.bodies[w.bodies[0]];
+    let s = sandsim_scene::load(&world).unwrap();
+    let sim = sandsim_scene::Sim::build(&s).unwrap();
+    let rb = &sim.world().bodies[sim.bodies()[0].handle];
     let mp = rb.mass_properties();
     // f32 storage: 1e-6 relative.
     assert!((rb.mass() - 0.3).abs() < 1e-6, "mass {}", rb.mass());

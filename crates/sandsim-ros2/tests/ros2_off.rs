@@ -4,6 +4,8 @@
 //! control). Runs in its own network namespace, in case it is wrong.
 use std::path::Path;
 
+use sandsim_scene::{Observer, ObserverError, Recorder, Sim};
+
 const TEST: &str = "without_ros2_no_socket_and_no_thread";
 
 /// Open sockets and threads of this process.
@@ -24,21 +26,32 @@ fn sockets_and_threads() -> (usize, usize) {
     (sockets, threads)
 }
 
+/// The most sockets and threads seen after any step.
+struct Most((usize, usize));
+
+impl Observer for Most {
+    fn after_step(&mut self, _: &mut Sim) -> Result<(), ObserverError> {
+        let now = sockets_and_threads();
+        self.0 = (self.0 .0.max(now.0), self.0 .1.max(now.1));
+        Ok(())
+    }
+}
+
 #[test]
 fn without_ros2_no_socket_and_no_thread() {
     if !sandsim_ros2::netns::inside(TEST) {
         return;
     }
     let world = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/burrower.toml");
-    let scene = sandsim::scene::load(&world).unwrap();
+    let scene = sandsim_scene::load(&world).unwrap();
     assert!(scene.ros2.is_none());
     let before = sockets_and_threads();
-    let mut during = before;
-    sandsim::run::simulate_with(&scene, false, |_| {
-        let now = sockets_and_threads();
-        during = (during.0.max(now.0), during.1.max(now.1));
-    })
-    .unwrap();
+    // As `sandsim run` steps a world without the bridge: the recording only.
+    let mut sim = Sim::build(&scene).unwrap();
+    let mut recorder = Recorder::new(&sim);
+    let mut most = Most(before);
+    sim.run(&mut [&mut recorder, &mut most]).unwrap();
+    let during = most.0;
     eprintln!("without the bridge: (sockets, threads) {before:?} before, at most {during:?} while running");
     assert_eq!(during, before, "the run opened sockets or started threads");
     // Positive control: a bridge does open sockets and start threads.

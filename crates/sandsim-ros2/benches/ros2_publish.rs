@@ -4,32 +4,35 @@
 //! sockets, so it re-runs itself in its own network namespace (`unshare -n`,
 //! loopback multicast) first.
 //!
-//! `cargo bench -p sandsim --bench ros2_publish`
+//! `cargo bench -p sandsim-ros2 --bench ros2_publish`
 use std::process::Command;
 use std::time::Instant;
 
-use sandsim::run::simulate;
-use sandsim::scene;
+use sandsim_ros2::link::Ros2Link;
+use sandsim_scene::model::Ros2;
+use sandsim_scene::{Recorder, Scene, Sim};
 
 const INSIDE: &str = "SANDSIM_BENCH_NETNS";
 
-fn world(bridge: bool) -> scene::Scene {
+fn world() -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
-    let text = std::fs::read_to_string(&path)
-        .unwrap()
-        .replace("duration = 5.0 ", "duration = 2.0 ")
-        .replace("start = 0.5 ", "start = 0.0 ");
-    let mut s = scene::parse(&text, &path).unwrap();
-    if bridge {
-        s.ros2 = Some(scene::Ros2 {
-            namespace: None,
-            domain_id: 11,
-            publish_rate: 1000.0,
-            real_time_factor: None,
-            lockstep_timeout: None,
-        });
+    let mut scene = sandsim_scene::load(&path).unwrap();
+    scene.simulation.duration = 2.0;
+    scene.robots[0].controller.start = 0.0;
+    scene
+}
+
+/// Runs `scene` as `sandsim run` does (recording, and the bridge if `ros2`).
+fn simulate(scene: &Scene, ros2: Option<&Ros2>) {
+    let mut sim = Sim::build(scene).unwrap();
+    let mut recorder = Recorder::new(&sim);
+    match ros2 {
+        Some(r) => {
+            let mut link = Ros2Link::start(&sim, Some(r), None).unwrap();
+            sim.run(&mut [&mut recorder, &mut link]).unwrap();
+        }
+        None => sim.run(&mut [&mut recorder]).unwrap(),
     }
-    s
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -57,15 +60,22 @@ fn main() {
     }
     let quick = !std::env::args().any(|a| a == "--bench");
     let rounds = if quick { 1 } else { 5 };
-    let (bare, published) = (world(false), world(true));
+    let scene = world();
+    // Every topic at 1 kHz, as fast as it goes.
+    let bridge = Ros2 {
+        domain_id: 11,
+        publish_rate: 1000.0,
+        real_time_factor: 0.0,
+        ..Ros2::default()
+    };
     let mut ratios = Vec::new();
     let mut times = (Vec::new(), Vec::new());
     for _ in 0..rounds {
         let t = Instant::now();
-        simulate(&bare, false).unwrap();
+        simulate(&scene, None);
         let tb = t.elapsed().as_secs_f64();
         let t = Instant::now();
-        simulate(&published, false).unwrap();
+        simulate(&scene, Some(&bridge));
         let tp = t.elapsed().as_secs_f64();
         times.0.push(tb);
         times.1.push(tp);

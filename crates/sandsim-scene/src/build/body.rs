@@ -1,0 +1,279 @@
+//! A scene body in the rapier world: its facet mesh (generated, read, or
+//! sized for a force tolerance), one rigid body with one collider of its
+//! shape, tracked by the plugin.
+
+use nalgebra::Vector3;
+use rapier3d::prelude::{ColliderBuilder, MassProperties, PhysicsWorld, RigidBodyBuilder, Vector};
+use sandsim_exact::accuracy::resolution_for;
+use sandsim_law::{FacetMesh, Medium, TriMesh};
+use sandsim_rapier::adapter::{collider_offset, vector_from_rapier, vector_to_rapier};
+use sandsim_rapier::{staggered_velocity, GranularForces};
+
+use crate::build::Place;
+use crate::check::{CheckedBody, ResolutionChoice, Shape};
+use crate::error::SceneError;
+use crate::exact::{exact_depth, upright_intruder, Drop};
+use crate::model::{Motion, Scene};
+use crate::sim::SimBody;
+
+/// A resolution chosen for a force tolerance by
+/// [`sandsim_exact::accuracy::resolution_for`]: the coarsest facet edge of
+/// its ladder whose largest relative force error over its check states
+/// (depths, tilts, oblique motion) is within the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ToleranceChoice {
+    /// The relative force tolerance asked for.
+    pub requested: f64,
+    /// The largest error measured over the check states.
+    pub worst_error: f64,
+    /// Facets of the chosen mesh.
+    pub facets: usize,
+}
+
+/// A body's closed triangle mesh in its body frame (m) and, if it was sized
+/// for a tolerance, the choice.
+pub(crate) fn body_mesh(
+    body: &CheckedBody,
+    place: &Place,
+) -> Result<(TriMesh, Option<ToleranceChoice>), SceneError> {
+    let (edge, tolerance) = match &body.resolution {
+        ResolutionChoice::AsWritten => (f64::INFINITY, None),
+        ResolutionChoice::Edge(edge) => (*edge, None),
+        ResolutionChoice::Tolerance {
+            requested,
+            field,
+            exact,
+        } => {
+            let choice = resolution_for(exact, *requested)
+                .map_err(|e| SceneError::new(place.file, field.clone(), e.to_string()))?;
+            (
+                choice.edge_length,
+                Some(ToleranceChoice {
+                    requested: *requested,
+                    worst_error: choice.worst_error,
+                    facets: choice.facets,
+                }),
+            )
+        }
+    };
+    let generated = match &body.shape {
+        Shape::Sphere { radius } => TriMesh::sphere(*radius, edge),
+        Shape::Cylinder { radius, height } => TriMesh::cylinder(*radius, *height, edge),
+        Shape::Cone { radius, height } => TriMesh::cone(*radius, *height, edge),
+        Shape::Box { size } => TriMesh::cuboid(*size, edge),
+        Shape::Mesh { path } => {
+            let mesh = TriMesh::load(path)
+                .map_err(|e| place.at("mesh", format!("{}: {e}", path.display())))?;
+            return Ok((mesh, None));
+        }
+    };
+    let mesh = generated.map_err(|e| place.at("resolution", e.to_string()))?;
+    Ok((mesh, tolerance))
+}
+
+/// The facet mesh of `mesh`, errors naming the body's field.
+pub(crate) fn body_facets_of(
+    body: &CheckedBody,
+    mesh: TriMesh,
+    place: &Place,
+) -> Result<FacetMesh, SceneError> {
+    let field = match body.shape {
+        Shape::Mesh { .. } => "mesh",
+        _ => "shape",
+    };
+    FacetMesh::new(mesh).map_err(|e| {
+        let message = match &body.shape {
+            Shape::Mesh { path } => format!("{}: {e}", path.display()),
+            _ => e.to_string(),
+        };
+        place.at(field, message)
+    })
+}
+
+/// Inserts `body` (named `name`) into `world`, tracked by `sand`, in a bed
+/// of `medium` under `gravity` (m/s^2) with an optional rigid `floor` (m).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn insert(
+    body: &CheckedBody,
+    name: &str,
+    medium: &Medium,
+    gravity: &Vector3<f64>,
+    floor: Option<f64>,
+    world: &mut PhysicsWorld,
+    sand: &mut GranularForces,
+    place: &Place,
+) -> Result<SimBody, SceneError> {
+    let (mesh, tolerance) = body_mesh(body, place)?;
+    let facets = body_facets_of(body, mesh.clone(), place)?;
+    let kinematic = body.motion == Motion::Kinematic;
+    let mass = match (body.mass, kinematic) {
+        (Some(m), _) => m,
+        (None, true) => 1.0, // irrelevant: a kinematic body's motion is prescribed
+        (None, false) => {
+            return Err(place.at(
+                "mass",
+                "a dynamic body needs a mass (kg); or set motion = \"kinematic\"",
+            ))
+        }
+    };
+    let collider = collider(body, &mesh, &facets, mass, place)?;
+    let rotation = body.world_from_body.rotation.scaled_axis();
+    let builder = if kinematic {
+        RigidBodyBuilder::kinematic_velocity_based()
+    } else {
+        RigidBodyBuilder::dynamic()
+    }
+    .translation(vector_to_rapier(&body.world_from_body.translation.vector))
+    .rotation(vector_to_rapier(&rotation))
+    .angvel(vector_to_rapier(&body.angular_velocity));
+    let (handle, collider_handle) = world.insert(builder, collider);
+    // The scene gives the velocity of the body origin; rapier wants that of
+    // the centre of mass.
+    let rb = &world.bodies[handle];
+    let com = vector_from_rapier(rb.mass_properties().world_com);
+    let origin = body.world_from_body.translation.vector;
+    let v_com = body.velocity + body.angular_velocity.cross(&(com - origin));
+    let v_com = vector_to_rapier(&v_com);
+    let v_start = if kinematic {
+        v_com
+    } else {
+        staggered_velocity(v_com, world.gravity, &world.integration_parameters)
+    };
+    world.bodies[handle].set_linvel(v_start, true);
+    // The granular mesh in the collider's frame.
+    let body_from_collider = collider_offset(&world.colliders[collider_handle]);
+    sand.track_mesh(
+        &world.colliders,
+        collider_handle,
+        mesh.transformed(&body_from_collider.inverse()),
+    )
+    .map_err(|e| place.whole(e.to_string()))?;
+    let intruder = upright_intruder(&body.shape, &body.world_from_body);
+    let exact_final_depth = if kinematic {
+        None
+    } else {
+        intruder.and_then(|i| {
+            exact_depth(
+                medium,
+                gravity,
+                floor,
+                &Drop {
+                    intruder: &i,
+                    facets: &facets,
+                    world_from_body: &body.world_from_body,
+                    velocity: body.velocity,
+                    angular_velocity: body.angular_velocity,
+                    mass,
+                },
+            )
+        })
+    };
+    Ok(SimBody {
+        name: name.to_string(),
+        handle,
+        reach: facets.reach(),
+        facets,
+        motion: body.motion,
+        initial_velocity: body.velocity,
+        tolerance,
+        exact_final_depth,
+        intruder,
+    })
+}
+
+/// The collider of a body, in the body frame: parry's cylinders and cones
+/// have their axis along y (a cone's apex at +y), ours along z (apex at -z).
+fn collider(
+    body: &CheckedBody,
+    mesh: &TriMesh,
+    facets: &FacetMesh,
+    mass: f64,
+    place: &Place,
+) -> Result<ColliderBuilder, SceneError> {
+    let quarter = std::f32::consts::FRAC_PI_2;
+    let collider = match &body.shape {
+        Shape::Sphere { radius } => ColliderBuilder::ball(*radius as f32),
+        Shape::Cylinder { radius, height } => {
+            ColliderBuilder::cylinder((height / 2.0) as f32, *radius as f32)
+                .rotation(Vector::new(quarter, 0.0, 0.0))
+        }
+        Shape::Cone { radius, height } => {
+            ColliderBuilder::cone((height / 2.0) as f32, *radius as f32)
+                .rotation(Vector::new(-quarter, 0.0, 0.0))
+        }
+        Shape::Box { size } => ColliderBuilder::cuboid(
+            (size.x / 2.0) as f32,
+            (size.y / 2.0) as f32,
+            (size.z / 2.0) as f32,
+        ),
+        Shape::Mesh { .. } => {
+            let points: Vec<Vector> = mesh
+                .vertices
+                .iter()
+                .map(|p| vector_to_rapier(&p.coords))
+                .collect();
+            let hull = ColliderBuilder::convex_hull(&points).ok_or_else(|| {
+                place.at(
+                    "mesh",
+                    "its convex hull is degenerate (flat or too few points)",
+                )
+            })?;
+            // Mass properties of the mesh itself (uniform density), not of
+            // its hull: parry integrates the closed, outward-wound facets.
+            let corners: Vec<Vector> = (0..facets.len())
+                .flat_map(|i| facets.facet(i))
+                .map(|p| vector_to_rapier(&p.coords))
+                .collect();
+            let triangles: Vec<[u32; 3]> = (0..facets.len() as u32)
+                .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+                .collect();
+            let density = (mass / facets.volume()) as f32;
+            return Ok(
+                hull.mass_properties(MassProperties::from_trimesh(density, &corners, &triangles))
+            );
+        }
+    };
+    Ok(collider.mass(mass as f32))
+}
+
+/// The facet mesh of body `index` of `scene` (generated at its resolution,
+/// read from its file, or sized for its force tolerance), body frame.
+pub fn body_facets(scene: &Scene, index: usize) -> Result<FacetMesh, SceneError> {
+    let checked = scene.check()?;
+    let body = checked.bodies.get(index).ok_or_else(|| {
+        SceneError::new(&scene.file, "bodies", format!("there is no body {index}"))
+    })?;
+    let place = Place::new(&scene.file, body.field());
+    let (mesh, _) = body_mesh(body, &place)?;
+    body_facets_of(body, mesh, &place)
+}
+
+/// The exact final depth of body `index` of `scene` dropped as the scene
+/// says, m (see [`exact_depth`]); `facets` is its facet mesh.
+pub fn exact_final_depth(
+    scene: &Scene,
+    index: usize,
+    facets: &FacetMesh,
+) -> Result<Option<f64>, SceneError> {
+    let checked = scene.check()?;
+    let Some(body) = checked.bodies.get(index) else {
+        return Ok(None);
+    };
+    Ok(
+        upright_intruder(&body.shape, &body.world_from_body).and_then(|i| {
+            exact_depth(
+                &checked.medium,
+                &checked.gravity,
+                scene.medium.floor,
+                &Drop {
+                    intruder: &i,
+                    facets,
+                    world_from_body: &body.world_from_body,
+                    velocity: body.velocity,
+                    angular_velocity: body.angular_velocity,
+                    mass: body.mass.unwrap_or(0.0),
+                },
+            )
+        }),
+    )
+}

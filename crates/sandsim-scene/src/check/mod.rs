@@ -1,0 +1,393 @@
+//! Validation of a scene: every field in its range, every error one line
+//! naming the file and the field. What it proves is kept, typed, for
+//! building the world ([`Checked`]).
+
+mod body;
+mod robot;
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use nalgebra::Vector3;
+use sandsim_law::{Effects, Medium, MediumError, MediumParams};
+
+use crate::error::SceneError;
+use crate::model::{MediumSpec, Ros2, Ros2Mode, Scene, Simulation, Vec3, SUBSTEPS_MAX};
+
+pub(crate) use body::{CheckedBody, ResolutionChoice};
+pub use body::{Shape, DEFAULT_EDGE_FRACTION};
+pub(crate) use robot::CheckedRobot;
+
+/// Smallest time step of a scene, s (rapier steps in f32: below 1e-6 s the
+/// step itself loses precision).
+pub const TIMESTEP_MIN: f64 = 1e-6;
+/// Largest time step, s.
+pub const TIMESTEP_MAX: f64 = 1.0;
+/// Most steps a scene may ask for.
+pub const STEPS_MAX: f64 = 1e9;
+/// Largest accepted length (radius, height, size, resolution), m.
+pub const LENGTH_MAX: f64 = 1e3;
+/// Smallest accepted length of a body's dimension, m.
+pub const LENGTH_MIN: f64 = 1e-6;
+/// Largest accepted coordinate (positions, surface, floor), m.
+pub const COORDINATE_MAX: f64 = 1e4;
+/// Largest accepted speed component, m/s.
+pub const SPEED_MAX: f64 = 1e4;
+/// Largest accepted angular speed component, rad/s.
+pub const ANGULAR_SPEED_MAX: f64 = 1e5;
+
+/// A validated scene, typed for building.
+pub(crate) struct Checked {
+    /// The law's medium.
+    pub medium: Medium,
+    /// Gravity, m/s^2, world frame.
+    pub gravity: Vector3<f64>,
+    pub bodies: Vec<CheckedBody>,
+    pub robots: Vec<CheckedRobot>,
+}
+
+impl Scene {
+    /// Checks every field of the scene (the URDFs, meshes and tolerance
+    /// ladders are checked when the world is built). The error names the
+    /// scene file and the field, e.g.
+    /// `worlds/drop.toml: bodies[1].radius: must be > 0, got -0.01`.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        self.check().map(|_| ())
+    }
+
+    /// The law's medium of the scene (its `g` from the scene's gravity).
+    pub fn law_medium(&self) -> Result<Medium, SceneError> {
+        self.check().map(|c| c.medium)
+    }
+
+    pub(crate) fn check(&self) -> Result<Checked, SceneError> {
+        let fail = Fail { file: &self.file };
+        if let Some(r) = &self.ros2 {
+            ros2(r, &fail)?;
+        }
+        let gravity = simulation(&self.simulation, &fail)?;
+        let medium = medium(&self.medium, gravity.norm(), &fail)?;
+        let mut names = HashSet::new();
+        let mut bodies = Vec::with_capacity(self.bodies.len());
+        for (index, b) in self.bodies.iter().enumerate() {
+            let body = body::check(b, index, self, &fail)?;
+            if !names.insert(b.name.as_str()) {
+                return Err(fail.at(
+                    format!("bodies[{index}].name"),
+                    format!("duplicate body name {:?}", b.name),
+                ));
+            }
+            bodies.push(body);
+        }
+        let robots = self
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(index, r)| robot::check(r, index, &fail))
+            .collect::<Result<Vec<_>, _>>()?;
+        if self.ros2.is_some() && robots.is_empty() {
+            return Err(fail.at(
+                "ros2",
+                "the ROS 2 bridge publishes robots' feet and joints: this world has no [[robots]]",
+            ));
+        }
+        Ok(Checked {
+            medium,
+            gravity,
+            bodies,
+            robots,
+        })
+    }
+
+    /// The typed shape of body `index` (a cone's radius from its half angle
+    /// if the scene gives that; a mesh's path from the scene's folder).
+    pub fn body_shape(&self, index: usize) -> Result<Shape, SceneError> {
+        self.check()?
+            .bodies
+            .into_iter()
+            .nth(index)
+            .map(|b| b.shape)
+            .ok_or_else(|| {
+                SceneError::new(&self.file, "bodies", format!("there is no body {index}"))
+            })
+    }
+
+    /// The folder relative paths of the scene are found from.
+    pub fn folder(&self) -> &Path {
+        self.file.parent().unwrap_or_else(|| Path::new(""))
+    }
+}
+
+/// Makes the errors of one scene file.
+pub(crate) struct Fail<'a> {
+    pub file: &'a Path,
+}
+
+impl Fail<'_> {
+    /// An error about `field`.
+    pub fn at(&self, field: impl Into<String>, message: impl Into<String>) -> SceneError {
+        SceneError::new(self.file, field, message)
+    }
+
+    pub fn finite(&self, field: &str, v: f64) -> Result<f64, SceneError> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.at(field, format!("must be a finite number, got {v}")))
+        }
+    }
+
+    pub fn positive(&self, field: &str, v: f64) -> Result<f64, SceneError> {
+        self.finite(field, v)?;
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.at(field, format!("must be > 0, got {}", num(v))))
+        }
+    }
+
+    /// `v` finite within `[min, max]`.
+    pub fn within(&self, field: &str, v: f64, min: f64, max: f64) -> Result<f64, SceneError> {
+        if !v.is_finite() || v < min || v > max {
+            return Err(self.at(
+                field,
+                format!("must be a finite number within [{min}, {max}], got {v}"),
+            ));
+        }
+        Ok(v)
+    }
+
+    pub fn at_most(&self, field: &str, v: f64, max: f64, what: &str) -> Result<f64, SceneError> {
+        if v.abs() > max {
+            Err(self.at(
+                field,
+                format!(
+                    "{what} must be within {} in magnitude, got {}",
+                    num(max),
+                    num(v)
+                ),
+            ))
+        } else {
+            Ok(v)
+        }
+    }
+
+    /// A body dimension: a length from [`LENGTH_MIN`] to [`LENGTH_MAX`].
+    pub fn length(&self, field: &str, v: f64) -> Result<f64, SceneError> {
+        self.positive(field, v)?;
+        if !(LENGTH_MIN..=LENGTH_MAX).contains(&v) {
+            return Err(self.at(
+                field,
+                format!(
+                    "must lie between {} and {} m, got {}",
+                    num(LENGTH_MIN),
+                    num(LENGTH_MAX),
+                    num(v)
+                ),
+            ));
+        }
+        Ok(v)
+    }
+
+    /// Every component of `v` finite and at most `max` in magnitude.
+    pub fn vector(
+        &self,
+        field: &str,
+        v: &Vec3,
+        max: f64,
+        what: &str,
+    ) -> Result<Vector3<f64>, SceneError> {
+        for (i, x) in v.0.iter().enumerate() {
+            self.finite(&format!("{field}[{i}]"), *x)?;
+        }
+        for (i, x) in v.0.iter().enumerate() {
+            self.at_most(&format!("{field}[{i}]"), *x, max, what)?;
+        }
+        Ok(v.vector())
+    }
+
+    /// A relative force tolerance: a number in (0, 1).
+    pub fn tolerance(&self, field: &str, t: f64) -> Result<f64, SceneError> {
+        if t > 0.0 && t < 1.0 {
+            Ok(t)
+        } else {
+            Err(self.at(
+                field,
+                format!("a relative force tolerance must be in (0, 1), got {t}"),
+            ))
+        }
+    }
+}
+
+/// A number for an error message: plain when readable, scientific otherwise.
+pub(crate) fn num(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e7).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// `[simulation]`; returns the gravity.
+fn simulation(s: &Simulation, fail: &Fail) -> Result<Vector3<f64>, SceneError> {
+    let timestep = fail.positive("simulation.timestep", s.timestep)?;
+    if !(TIMESTEP_MIN..=TIMESTEP_MAX).contains(&timestep) {
+        return Err(fail.at(
+            "simulation.timestep",
+            format!("must be between {TIMESTEP_MIN} and {TIMESTEP_MAX} s, got {timestep}"),
+        ));
+    }
+    let duration = fail.positive("simulation.duration", s.duration)?;
+    if duration / timestep > STEPS_MAX {
+        return Err(fail.at(
+            "simulation.duration",
+            format!(
+                "{duration} s at a timestep of {timestep} s is {:.3e} steps, more than {STEPS_MAX:e}",
+                duration / timestep
+            ),
+        ));
+    }
+    for (i, x) in s.gravity.0.iter().enumerate() {
+        fail.finite(&format!("simulation.gravity[{i}]"), *x)?;
+    }
+    let gravity = s.gravity.vector();
+    fail.at_most(
+        "simulation.gravity",
+        gravity.norm(),
+        1e3,
+        "a gravity (m/s^2)",
+    )?;
+    if gravity.x != 0.0 || gravity.y != 0.0 || gravity.z >= 0.0 {
+        return Err(fail.at(
+            "simulation.gravity",
+            format!(
+                "must point along -z (z is up, the free surface is horizontal), got {gravity:?}"
+            ),
+        ));
+    }
+    if let Some(t) = s.tolerance {
+        fail.tolerance("simulation.tolerance", t)?;
+    }
+    if !(1..=SUBSTEPS_MAX).contains(&s.substeps) {
+        return Err(fail.at(
+            "simulation.substeps",
+            format!(
+                "must be a whole number from 1 to {SUBSTEPS_MAX}, got {}",
+                s.substeps
+            ),
+        ));
+    }
+    Ok(gravity)
+}
+
+/// `[medium]` as the law's medium, with gravity `g` (m/s^2).
+fn medium(m: &MediumSpec, g: f64, fail: &Fail) -> Result<Medium, SceneError> {
+    let mut effects = Effects::none();
+    for (i, &effect) in m.effects.iter().enumerate() {
+        if effects.contains(effect) {
+            return Err(fail.at(
+                format!("medium.effects[{i}]"),
+                format!("effect {:?} is listed twice", effect.name()),
+            ));
+        }
+        effects = effects.with(effect);
+    }
+    let params = MediumParams {
+        alpha: m.alpha,
+        friction: m.friction,
+        density: m.density,
+        gravity: g,
+        surface: m.surface,
+        airflow: m.airflow,
+        drag: m.drag,
+        law: m.law,
+        effects,
+        wall_friction: m.wall_friction,
+    };
+    let medium = params.validate().map_err(|e| {
+        let field = match &e {
+            MediumError::NonFinite { field, .. }
+            | MediumError::NotPositive { field, .. }
+            | MediumError::Negative { field, .. } => field,
+            MediumError::Fluidised { .. } => "airflow",
+            MediumError::FrictionWithoutPressure => "effects",
+        };
+        // The law's message starts with the field's name: say it once.
+        let text = e.to_string();
+        let text = text
+            .split_once(' ')
+            .map_or(text.as_str(), |(_, rest)| rest)
+            .to_string();
+        fail.at(format!("medium.{field}"), text)
+    })?;
+    fail.at_most(
+        "medium.surface",
+        medium.surface(),
+        COORDINATE_MAX,
+        "a height (m)",
+    )?;
+    // Physical ranges, far beyond any granular medium: they keep every force
+    // of a scene within f32, which rapier stores.
+    let p = medium.params();
+    fail.at_most("medium.alpha", p.alpha, 1e4, "alpha")?;
+    fail.at_most("medium.friction", p.friction, 1e2, "a friction coefficient")?;
+    fail.at_most("medium.density", p.density, 1e5, "a density (kg/m^3)")?;
+    fail.at_most("medium.airflow", p.airflow, 1e3, "an airflow ratio U/Uc")?;
+    fail.at_most("medium.drag", p.drag, 1e4, "a drag coefficient")?;
+    fail.at_most(
+        "medium.wall_friction",
+        p.wall_friction,
+        1e2,
+        "a wall friction coefficient",
+    )?;
+    if let Some(f) = m.floor {
+        fail.finite("medium.floor", f)?;
+        fail.at_most("medium.floor", f, COORDINATE_MAX, "a height (m)")?;
+        if f >= medium.surface() {
+            return Err(fail.at(
+                "medium.floor",
+                format!(
+                    "must lie below the free surface ({} m), got {f}",
+                    medium.surface()
+                ),
+            ));
+        }
+    }
+    Ok(medium)
+}
+
+/// `[ros2]`.
+fn ros2(r: &Ros2, fail: &Fail) -> Result<(), SceneError> {
+    if r.domain_id > 232 {
+        return Err(fail.at(
+            "ros2.domain_id",
+            format!("must be a DDS domain id from 0 to 232, got {}", r.domain_id),
+        ));
+    }
+    fail.positive("ros2.publish_rate", r.publish_rate)?;
+    if r.real_time_factor != 0.0 {
+        fail.positive("ros2.real_time_factor", r.real_time_factor)?;
+    }
+    if let Some(t) = r.timeout {
+        fail.positive("ros2.timeout", t)?;
+        if r.mode == Ros2Mode::FreeRun {
+            return Err(fail.at("ros2.timeout", "is used by mode = \"lockstep\" only"));
+        }
+    }
+    if let Some(ns) = &r.namespace {
+        let valid = ns.starts_with('/')
+            && ns[1..].split('/').all(|part| {
+                part.chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+                    && part.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+            });
+        if !valid {
+            return Err(fail.at(
+                "ros2.namespace",
+                format!("{ns:?} is not a ROS 2 namespace: /name[/name...], names of letters, digits and _ not starting with a digit"),
+            ));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,194 @@
+//! The scene format (`worlds/*.toml`) as a serde model: each table a struct
+//! with public fields in SI units and the defaults a scene file may leave out.
+//! [`load`](crate::load) reads and validates one; a model built or edited in
+//! code is checked by [`Scene::validate`] (and again by
+//! [`Sim::build`](crate::Sim::build)).
+
+mod body;
+mod robot;
+mod vec3;
+
+use std::path::PathBuf;
+
+use sandsim_law::{Effect, Law};
+use serde::Deserialize;
+
+pub use body::{Body, Motion, ShapeKind};
+pub use robot::{ControllerSpec, LinkResolution, Robot};
+pub use vec3::Vec3;
+
+/// A scene: time stepping, the granular medium, bodies, robots and the ROS 2
+/// bridge's settings.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// The file the scene was read from: it names the scene in errors, and
+    /// relative paths (meshes, URDFs) are found from its folder.
+    #[serde(skip)]
+    pub file: PathBuf,
+    /// `[simulation]`.
+    #[serde(default)]
+    pub simulation: Simulation,
+    /// `[medium]`.
+    #[serde(default)]
+    pub medium: MediumSpec,
+    /// `[[bodies]]`.
+    #[serde(default)]
+    pub bodies: Vec<Body>,
+    /// `[[robots]]`.
+    #[serde(default)]
+    pub robots: Vec<Robot>,
+    /// `[ros2]`: how the ROS 2 bridge runs when a world asks for it.
+    pub ros2: Option<Ros2>,
+}
+
+/// `[simulation]`: time stepping.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Simulation {
+    /// Time step, s (default 1 ms).
+    pub timestep: f64,
+    /// Simulated duration, s (default 1 s).
+    pub duration: f64,
+    /// Gravity, m/s^2, world frame; must point along -z (default 9.81 down).
+    pub gravity: Vec3,
+    /// Relative force tolerance for the generated bodies that set neither
+    /// `resolution` nor `tolerance`: their facet size is chosen to meet it.
+    pub tolerance: Option<f64>,
+    /// Rapier's substeps per time step (its `num_solver_iterations`), 1 to
+    /// [`SUBSTEPS_MAX`] (default 4, rapier's).
+    pub substeps: u32,
+}
+
+/// Most substeps per time step a scene may ask for.
+pub const SUBSTEPS_MAX: u32 = 64;
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Simulation {
+            timestep: 0.001,
+            duration: 1.0,
+            gravity: Vec3([0.0, 0.0, -9.81]),
+            tolerance: None,
+            substeps: 4,
+        }
+    }
+}
+
+impl Simulation {
+    /// The number of steps the duration takes (at least one).
+    pub fn steps(&self) -> usize {
+        (self.duration / self.timestep).round().max(1.0) as usize
+    }
+}
+
+/// `[medium]`: the granular bed. The law's `g` is the magnitude of the
+/// scene's gravity; the free surface is the plane `z = surface`.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MediumSpec {
+    /// alpha, dimensionless (default 35, the paper's).
+    pub alpha: f64,
+    /// mu = tan(repose angle), dimensionless (default 0.40).
+    pub friction: f64,
+    /// Bulk density rho, kg/m^3 (default 1480).
+    pub density: f64,
+    /// Height of the free surface, m (default 0).
+    pub surface: f64,
+    /// Height of a rigid floor of the bed, m, below the surface (default none).
+    pub floor: Option<f64>,
+    /// Airflow U/Uc, dimensionless, below 1 (default 0; negative: down-flow).
+    pub airflow: f64,
+    /// C of the inertial drag `C rho (n . v)^2`, dimensionless (default 0).
+    pub drag: f64,
+    /// The effects the world enables (default the quasi-static term alone).
+    pub effects: Vec<Effect>,
+    /// The local law of the quasi-static term (default the paper's normal law).
+    pub law: Law,
+    /// mu_w of `tangential_friction`, dimensionless (default 0.3).
+    pub wall_friction: f64,
+}
+
+impl Default for MediumSpec {
+    fn default() -> Self {
+        let d = sandsim_law::MediumParams::default();
+        MediumSpec {
+            alpha: d.alpha,
+            friction: d.friction,
+            density: d.density,
+            surface: d.surface,
+            floor: None,
+            airflow: d.airflow,
+            drag: d.drag,
+            effects: d.effects.iter().collect(),
+            law: d.law,
+            wall_friction: d.wall_friction,
+        }
+    }
+}
+
+/// `[ros2]`: how the ROS 2 bridge runs (it starts only where a world or the
+/// command line asks for it).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Ros2 {
+    /// ROS 2 namespace of the robots' topics, e.g. `/sim`: a world's only
+    /// robot publishes under it, several robots under `<namespace>/<robot>`;
+    /// `None`: each robot under `/<robot name>`.
+    pub namespace: Option<String>,
+    /// DDS domain id (ROS_DOMAIN_ID), 0 to 232 (default 0).
+    pub domain_id: u16,
+    /// Messages per second on every topic, Hz, at most one per step (default 100).
+    pub publish_rate: f64,
+    /// Free run paced at this multiple of real time; 0: as fast as possible (default 1).
+    pub real_time_factor: f64,
+    /// Free run, or lockstep with the controller (default free run).
+    pub mode: Ros2Mode,
+    /// Lockstep only: how long the run waits for each control period's
+    /// commands, s of wall time (default 10).
+    pub timeout: Option<f64>,
+}
+
+impl Default for Ros2 {
+    fn default() -> Self {
+        Ros2 {
+            namespace: None,
+            domain_id: 0,
+            publish_rate: 100.0,
+            real_time_factor: 1.0,
+            mode: Ros2Mode::FreeRun,
+            timeout: None,
+        }
+    }
+}
+
+/// Lockstep's default wait for commands, s of wall time.
+pub const LOCKSTEP_TIMEOUT: f64 = 10.0;
+
+impl Ros2 {
+    /// The pace of a free run: a multiple of real time, `None` as fast as possible.
+    pub fn pace(&self) -> Option<f64> {
+        (self.real_time_factor != 0.0).then_some(self.real_time_factor)
+    }
+
+    /// In lockstep, how long to wait for each period's commands (s); `None` in free run.
+    pub fn lockstep_timeout(&self) -> Option<f64> {
+        match self.mode {
+            Ros2Mode::FreeRun => None,
+            Ros2Mode::Lockstep => Some(self.timeout.unwrap_or(LOCKSTEP_TIMEOUT)),
+        }
+    }
+}
+
+/// How the simulation and a ROS 2 controller keep time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Ros2Mode {
+    /// The simulation runs on (paced by `real_time_factor`); commands apply
+    /// when they arrive.
+    #[default]
+    FreeRun,
+    /// After publishing the state at `t`, the run waits for each robot's
+    /// `joint_commands` stamped `t`.
+    Lockstep,
+}

@@ -1,0 +1,124 @@
+//! `[[robots]]`: robots from URDF files, their feet in the sand, their servos
+//! and built-in controller.
+
+use std::path::PathBuf;
+
+use sandsim_urdf::actuators::Gains;
+use sandsim_urdf::gait::Gait;
+use serde::Deserialize;
+
+use super::Vec3;
+
+/// Default servo gains: stiffness N m/rad (N/m), damping N m s/rad (N s/m).
+pub const DEFAULT_GAINS: Gains = Gains {
+    stiffness: 20.0,
+    damping: 0.5,
+};
+
+/// A robot.
+///
+/// ```toml
+/// [[robots]]
+/// name = "hexapod"                          # default: the URDF's robot name
+/// urdf = "robots/hexapod/hexapod.urdf"      # found from the scene's folder up
+/// position = [0.0, 0.0, 0.16]               # m, world position of the root link
+/// orientation_rpy_deg = [0.0, 0.0, 0.0]
+/// fixed = false                             # true: the root link is fixed in the world
+/// feet = ["leg_.*"]                         # links that touch the sand (regexes)
+/// resolution = 0.004                        # m, facet edge of the feet's primitives
+/// link_resolution = [{ links = "leg_l.*", edge = 0.003 }]
+/// gains = { stiffness = 20.0, damping = 0.5 }   # N m/rad, N m s/rad (N/m, N s/m)
+/// [robots.controller]
+/// type = "tripod"                           # hold | tripod | trot | burrow | velocity
+/// start = 0.5                               # s: stand until then
+/// tripod_a = ["hip_lf", "hip_rm", "hip_lh"]
+/// tripod_b = ["hip_rf", "hip_lm", "hip_rh"]
+/// ```
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Unique name among the robots (default: the URDF's robot name).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The URDF file, looked for from the scene file's folder and each folder above it.
+    pub urdf: PathBuf,
+    /// World position of the root link's origin, m.
+    #[serde(default)]
+    pub position: Vec3,
+    /// Roll, pitch, yaw of the root link, degrees (fixed axes).
+    #[serde(default)]
+    pub orientation_rpy_deg: Vec3,
+    /// Whether the root link is fixed in the world.
+    #[serde(default)]
+    pub fixed: bool,
+    /// Link-name patterns (regular expressions matched against whole names)
+    /// of the links that interact with the sand.
+    pub feet: Vec<String>,
+    /// Facet edge of the feet's collision primitives, m (default 1/50 of each
+    /// primitive's size).
+    #[serde(default)]
+    pub resolution: Option<f64>,
+    /// Facet edges for some links, the first matching pattern winning.
+    #[serde(default)]
+    pub link_resolution: Vec<LinkResolution>,
+    /// Servo gains of every actuated joint (default [`DEFAULT_GAINS`]).
+    #[serde(default = "default_gains")]
+    pub gains: Gains,
+    /// The built-in controller (default: hold every joint from the start).
+    #[serde(default)]
+    pub controller: ControllerSpec,
+}
+
+fn default_gains() -> Gains {
+    DEFAULT_GAINS
+}
+
+/// A facet edge for the links whose whole name matches a pattern.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkResolution {
+    /// The link-name pattern (a regular expression).
+    pub links: String,
+    /// Facet edge, m.
+    pub edge: f64,
+}
+
+/// `[robots.controller]`: a built-in gait with its joints by URDF name, and
+/// when it starts.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+pub struct ControllerSpec {
+    /// Until this time (s) every joint holds its initial pose (default 0).
+    #[serde(default)]
+    pub start: f64,
+    /// The gait (`type = "hold" | "tripod" | "trot" | "burrow" | "velocity"`).
+    #[serde(flatten)]
+    pub gait: Gait<String>,
+}
+
+impl Default for ControllerSpec {
+    fn default() -> Self {
+        ControllerSpec {
+            start: 0.0,
+            gait: Gait::Hold,
+        }
+    }
+}
+
+impl Robot {
+    /// A robot from `urdf` with its `feet` patterns, standing (its joints
+    /// held) at the world origin with the default gains.
+    pub fn new(urdf: impl Into<PathBuf>, feet: &[&str]) -> Self {
+        Robot {
+            name: None,
+            urdf: urdf.into(),
+            position: Vec3::ZERO,
+            orientation_rpy_deg: Vec3::ZERO,
+            fixed: false,
+            feet: feet.iter().map(|f| f.to_string()).collect(),
+            resolution: None,
+            link_resolution: Vec::new(),
+            gains: DEFAULT_GAINS,
+            controller: ControllerSpec::default(),
+        }
+    }
+}

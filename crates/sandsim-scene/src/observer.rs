@@ -1,0 +1,50 @@
+//! Observers watch a simulation step by step: the recording, the ROS 2 link
+//! and a progress bar are observers; so is anything a user writes.
+
+use crate::error::ObserverError;
+use crate::sim::Sim;
+
+/// Something that watches (and may steer) a run of [`Sim::run`].
+///
+/// The order of one run: [`start`](Observer::start) with the initial state
+/// (time 0); then per step [`before_step`](Observer::before_step) (the place
+/// to set commands), the step, [`after_step`](Observer::after_step); and
+/// [`finish`](Observer::finish) after the last step. Observers are called in
+/// the order given; an error stops the run.
+///
+/// ```
+/// use sandsim_scene::{Observer, ObserverError, Sim};
+///
+/// /// The deepest any body got, m.
+/// struct Deepest(f64);
+/// impl Observer for Deepest {
+///     fn after_step(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
+///         for i in 0..sim.bodies().len() {
+///             self.0 = self.0.max(sim.body_reading(i).depth);
+///         }
+///         Ok(())
+///     }
+/// }
+/// ```
+pub trait Observer {
+    /// Before the first step, with the initial state.
+    fn start(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
+        let _ = sim;
+        Ok(())
+    }
+
+    /// Before each step: commands set now apply to it.
+    fn before_step(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
+        let _ = sim;
+        Ok(())
+    }
+
+    /// After each step.
+    fn after_step(&mut self, sim: &mut Sim) -> Result<(), ObserverError>;
+
+    /// After the last step.
+    fn finish(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
+        let _ = sim;
+        Ok(())
+    }
+}

@@ -1,0 +1,156 @@
+//! A recording's files: `summary.json` and one CSV per body and per robot.
+
+use std::path::{Path, PathBuf};
+
+use super::run::Recording;
+
+/// A file of a recording could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot {what} {}: {source}", path.display())]
+pub struct WriteError {
+    /// `create` (a folder) or `write` (a file).
+    pub what: &'static str,
+    /// The path.
+    pub path: PathBuf,
+    /// Why.
+    pub source: std::io::Error,
+}
+
+fn write(path: PathBuf, text: String) -> Result<PathBuf, WriteError> {
+    std::fs::write(&path, text).map_err(|source| WriteError {
+        what: "write",
+        path: path.clone(),
+        source,
+    })?;
+    Ok(path)
+}
+
+/// A file name made of a name's letters, digits, `-` and `_` (others become `_`).
+pub fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// File stems for `names`, with the index appended where two would clash.
+fn unique_stems<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
+    let plain: Vec<String> = names.map(file_stem).collect();
+    plain
+        .iter()
+        .enumerate()
+        .map(|(i, stem)| {
+            if plain.iter().filter(|s| *s == stem).count() > 1 {
+                format!("{stem}_{i}")
+            } else {
+                stem.clone()
+            }
+        })
+        .collect()
+}
+
+/// Cells in scientific notation, one row.
+fn row(values: &[f64]) -> String {
+    let cells: Vec<String> = values.iter().map(|x| format!("{x:e}")).collect();
+    cells.join(",") + "\n"
+}
+
+/// The body CSV's columns.
+const BODY_HEADER: &str = "time_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,wx_rad_s,wy_rad_s,wz_rad_s,depth_m,fx_n,fy_n,fz_n,tx_n_m,ty_n_m,tz_n_m,force_depth_m\n";
+
+impl Recording {
+    /// File stems of the bodies (their names' letters, digits, `-` and `_`;
+    /// the index appended where two would clash).
+    pub fn body_stems(&self) -> Vec<String> {
+        unique_stems(self.bodies.iter().map(|b| b.name.as_str()))
+    }
+
+    /// File stems of the robots, likewise.
+    pub fn robot_stems(&self) -> Vec<String> {
+        unique_stems(self.robots.iter().map(|r| r.name.as_str()))
+    }
+
+    /// Body `i`'s samples as CSV: time, position, velocity, angular velocity,
+    /// depth, force, torque and the depth where the force was evaluated (SI).
+    pub fn body_csv(&self, i: usize) -> String {
+        let mut text = String::from(BODY_HEADER);
+        for s in &self.bodies[i].samples {
+            let mut values = vec![s.time];
+            values.extend(s.position.iter());
+            values.extend(s.velocity.iter());
+            values.extend(s.angular_velocity.iter());
+            values.push(s.depth);
+            values.extend(s.force.iter());
+            values.extend(s.torque.iter());
+            values.push(s.force_depth);
+            text += &row(&values);
+        }
+        text
+    }
+
+    /// Robot `i`'s samples as CSV: time, base position and each foot's
+    /// force and depth (SI).
+    pub fn robot_csv(&self, i: usize) -> String {
+        let r = &self.robots[i];
+        let mut header = vec![
+            "time_s".to_string(),
+            "base_x_m".into(),
+            "base_y_m".into(),
+            "base_z_m".into(),
+        ];
+        for f in &r.feet {
+            let l = file_stem(&f.link);
+            header.extend([
+                format!("{l}_fx_n"),
+                format!("{l}_fy_n"),
+                format!("{l}_fz_n"),
+                format!("{l}_depth_m"),
+            ]);
+        }
+        let mut text = header.join(",") + "\n";
+        for s in &r.samples {
+            let mut values = vec![s.time, s.base.x, s.base.y, s.base.z];
+            for f in &s.feet {
+                values.extend([f.force.x, f.force.y, f.force.z, f.depth]);
+            }
+            text += &row(&values);
+        }
+        text
+    }
+
+    /// Writes `summary.json` into `out` (created if need be).
+    pub fn write_summary(&self, out: &Path) -> Result<PathBuf, WriteError> {
+        std::fs::create_dir_all(out).map_err(|source| WriteError {
+            what: "create",
+            path: out.to_path_buf(),
+            source,
+        })?;
+        let json = serde_json::to_string_pretty(&self.summary()).map_err(|e| WriteError {
+            what: "write",
+            path: out.join("summary.json"),
+            source: e.into(),
+        })?;
+        write(out.join("summary.json"), json + "\n")
+    }
+
+    /// Writes body `i`'s CSV into `out` as `<stem>.csv`.
+    pub fn write_body_csv(&self, out: &Path, i: usize) -> Result<PathBuf, WriteError> {
+        write(
+            out.join(format!("{}.csv", self.body_stems()[i])),
+            self.body_csv(i),
+        )
+    }
+
+    /// Writes robot `i`'s CSV into `out` as `robot_<stem>.csv`.
+    pub fn write_robot_csv(&self, out: &Path, i: usize) -> Result<PathBuf, WriteError> {
+        write(
+            out.join(format!("robot_{}.csv", self.robot_stems()[i])),
+            self.robot_csv(i),
+        )
+    }
+}

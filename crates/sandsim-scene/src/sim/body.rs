@@ -1,0 +1,63 @@
+//! A scene body in a running simulation, and what can be read of it.
+
+use nalgebra::{Point3, Vector3};
+use rapier3d::prelude::RigidBodyHandle;
+use sandsim_exact::analytic::Intruder;
+use sandsim_law::FacetMesh;
+
+use crate::build::ToleranceChoice;
+use crate::model::Motion;
+
+/// A scene body in the simulation.
+#[derive(Clone, Debug)]
+pub struct SimBody {
+    /// Its name in the scene.
+    pub name: String,
+    /// Its rapier body.
+    pub handle: RigidBodyHandle,
+    /// Its granular facet mesh, body frame.
+    pub facets: FacetMesh,
+    /// The largest distance of a facet corner from the body origin, m.
+    pub reach: f64,
+    /// How it moves.
+    pub motion: Motion,
+    /// The velocity of its origin the scene gave, m/s (rapier holds the
+    /// staggered one half a substep behind).
+    pub initial_velocity: Vector3<f64>,
+    /// The force tolerance its facets were sized for, if any.
+    pub tolerance: Option<ToleranceChoice>,
+    /// The exact final depth of its drop (an upright sphere or flat cylinder
+    /// moving vertically, no floor in reach), m.
+    pub exact_final_depth: Option<f64>,
+    /// The closed form of its quasi-static force (an upright sphere,
+    /// cylinder or cone).
+    pub intruder: Option<Intruder>,
+}
+
+/// A body's state now (SI units, world frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyReading {
+    /// Position of the body origin, m.
+    pub position: Vector3<f64>,
+    /// Velocity of the body origin, m/s.
+    pub velocity: Vector3<f64>,
+    /// Angular velocity, rad/s.
+    pub angular_velocity: Vector3<f64>,
+    /// Depth of its lowest point below the free surface, m (negative above it).
+    pub depth: f64,
+    /// Granular force applied over the last step, N.
+    pub force: Vector3<f64>,
+    /// Its torque about the centre of mass, N m.
+    pub torque: Vector3<f64>,
+    /// The centre of mass, m.
+    pub center_of_mass: Point3<f64>,
+}
+
+impl BodyReading {
+    /// Whether position and twist are all finite.
+    pub fn is_finite(&self) -> bool {
+        self.position.iter().all(|x| x.is_finite())
+            && self.velocity.iter().all(|x| x.is_finite())
+            && self.angular_velocity.iter().all(|x| x.is_finite())
+    }
+}

@@ -1,0 +1,287 @@
+//! The simulation: a scene's rapier world with the granular plugin, stepped
+//! and read.
+
+mod body;
+mod robot;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use rapier3d::prelude::PhysicsWorld;
+use sandsim_law::{Medium, Wrench};
+use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
+use sandsim_rapier::{GranularForces, PluginStats};
+use sandsim_urdf::actuators::JointState;
+
+pub use body::{BodyReading, SimBody};
+pub use robot::{SimFoot, SimRobot};
+
+use crate::error::SimError;
+use crate::exact::lowest_point;
+use crate::model::Scene;
+use crate::observer::Observer;
+
+/// A scene's world, stepped in rapier3d with the granular forces of
+/// [`sandsim_rapier`]. Build one with [`Sim::build`]; step it with
+/// [`Sim::step`] or run it to the scene's duration with observers with
+/// [`Sim::run`].
+pub struct Sim {
+    file: PathBuf,
+    world: PhysicsWorld,
+    sand: GranularForces,
+    bodies: Vec<SimBody>,
+    robots: Vec<SimRobot>,
+    medium: Medium,
+    gravity: Vector3<f64>,
+    dt: f64,
+    steps_taken: usize,
+    steps_total: usize,
+}
+
+impl Sim {
+    pub(crate) fn new(
+        scene: &Scene,
+        medium: Medium,
+        gravity: Vector3<f64>,
+        world: PhysicsWorld,
+        sand: GranularForces,
+        bodies: Vec<SimBody>,
+        robots: Vec<SimRobot>,
+    ) -> Sim {
+        Sim {
+            file: scene.file.clone(),
+            world,
+            sand,
+            bodies,
+            robots,
+            medium,
+            gravity,
+            dt: scene.simulation.timestep,
+            steps_taken: 0,
+            steps_total: scene.simulation.steps(),
+        }
+    }
+
+    /// The scene file the simulation was built from.
+    pub fn file(&self) -> &Path {
+        &self.file
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.steps_taken as f64 * self.dt
+    }
+
+    /// The time step, s.
+    pub fn timestep(&self) -> f64 {
+        self.dt
+    }
+
+    /// Steps taken so far.
+    pub fn steps_taken(&self) -> usize {
+        self.steps_taken
+    }
+
+    /// The steps of the scene's duration (what [`Sim::run`] takes in all).
+    pub fn steps_total(&self) -> usize {
+        self.steps_total
+    }
+
+    /// The granular medium.
+    pub fn medium(&self) -> &Medium {
+        &self.medium
+    }
+
+    /// Gravity, m/s^2, world frame.
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// The rapier world (add bodies of your own; call
+    /// [`GranularForces::invalidate`] after changing what it cannot see).
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// The rapier world, mutably.
+    pub fn world_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world
+    }
+
+    /// The granular plugin.
+    pub fn granular(&self) -> &GranularForces {
+        &self.sand
+    }
+
+    /// The granular plugin, mutably (e.g. to track colliders of your own).
+    pub fn granular_mut(&mut self) -> &mut GranularForces {
+        &mut self.sand
+    }
+
+    /// The plugin's counters so far.
+    pub fn stats(&self) -> PluginStats {
+        self.sand.stats()
+    }
+
+    /// The scene's bodies, in scene order.
+    pub fn bodies(&self) -> &[SimBody] {
+        &self.bodies
+    }
+
+    /// The scene's robots, in scene order.
+    pub fn robots(&self) -> &[SimRobot] {
+        &self.robots
+    }
+
+    /// The scene's robots, mutably (to command their joints).
+    pub fn robots_mut(&mut self) -> &mut [SimRobot] {
+        &mut self.robots
+    }
+
+    /// One step: the granular forces, the robots' commands, rapier's step.
+    /// A body or robot that reaches a non-finite state stops it with an error.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        let started_at = self.time();
+        self.sand.apply(
+            &mut self.world.bodies,
+            &self.world.colliders,
+            &self.world.integration_parameters,
+            self.world.gravity,
+        );
+        for r in &mut self.robots {
+            r.command(started_at, &mut self.world, self.dt);
+        }
+        self.world.step();
+        self.steps_taken += 1;
+        let time = self.time();
+        let non_finite = |what: String| SimError::NonFinite {
+            file: self.file.clone(),
+            what,
+            time,
+        };
+        for (i, b) in self.bodies.iter().enumerate() {
+            if !self.body_reading(i).is_finite() {
+                return Err(non_finite(format!("body {:?}", b.name)));
+            }
+        }
+        for (i, r) in self.robots.iter().enumerate() {
+            if !self.base_position(i).iter().all(|x| x.is_finite()) {
+                return Err(non_finite(format!("robot {:?}", r.name)));
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the scene's duration from where the simulation stands, calling
+    /// `observers` in order (see [`Observer`]).
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<(), SimError> {
+        for o in observers.iter_mut() {
+            o.start(self)?;
+        }
+        while self.steps_taken < self.steps_total {
+            for o in observers.iter_mut() {
+                o.before_step(self)?;
+            }
+            self.step()?;
+            for o in observers.iter_mut() {
+                o.after_step(self)?;
+            }
+        }
+        for o in observers.iter_mut() {
+            o.finish(self)?;
+        }
+        Ok(())
+    }
+
+    /// Body `i`'s state now.
+    pub fn body_reading(&self, i: usize) -> BodyReading {
+        let b = &self.bodies[i];
+        let rb = &self.world.bodies[b.handle];
+        let pose = isometry_from_rapier(rb.position());
+        let com = Point3::from(vector_from_rapier(rb.mass_properties().world_com));
+        let w = vector_from_rapier(rb.angvel());
+        let origin = Point3::from(pose.translation.vector);
+        let velocity = vector_from_rapier(rb.linvel()) + w.cross(&(origin - com));
+        let wrench = self.sand.body_wrench(b.handle);
+        BodyReading {
+            position: pose.translation.vector,
+            velocity,
+            angular_velocity: w,
+            depth: self.medium.surface() - lowest_point(&b.facets, &pose),
+            force: wrench.map_or_else(Vector3::zeros, |w| w.force),
+            torque: wrench.map_or_else(Vector3::zeros, |w| w.torque),
+            center_of_mass: com,
+        }
+    }
+
+    /// Position of robot `r`'s root link origin, m, world frame.
+    pub fn base_position(&self, r: usize) -> Vector3<f64> {
+        let base = self.world.bodies[self.robots[r].root].translation();
+        Vector3::new(base.x as f64, base.y as f64, base.z as f64)
+    }
+
+    /// Depth below the free surface of the lowest point of robot `r`'s foot
+    /// `k`, m (negative above it).
+    pub fn foot_depth(&self, r: usize, k: usize) -> f64 {
+        let f = &self.robots[r].feet[k];
+        let pose = isometry_from_rapier(self.world.bodies[f.body].position());
+        let down = pose.rotation.inverse() * -Vector3::z();
+        let reach = f
+            .hull
+            .iter()
+            .map(|p| p.coords.dot(&down))
+            .fold(f64::NEG_INFINITY, f64::max);
+        self.medium.surface() - (pose.translation.vector.z - reach)
+    }
+
+    /// The granular wrench on robot `r`'s foot `k` over the last step, world
+    /// frame, N and N m about the link origin.
+    pub fn foot_wrench(&self, r: usize, k: usize) -> Wrench {
+        let f = &self.robots[r].feet[k];
+        let origin = Point3::from(vector_from_rapier(self.world.bodies[f.body].translation()));
+        self.sand
+            .body_wrench(f.body)
+            .map(|w| Wrench {
+                force: w.force,
+                torque: w.torque_about(&origin),
+                point: origin,
+            })
+            .unwrap_or_else(|| Wrench::zero(origin))
+    }
+
+    /// The granular force on robot `r`'s foot `k` over the last step, N, world frame.
+    pub fn foot_force(&self, r: usize, k: usize) -> Vector3<f64> {
+        self.sand
+            .body_wrench(self.robots[r].feet[k].body)
+            .map_or_else(Vector3::zeros, |w| w.force)
+    }
+
+    /// Position and velocity of each of robot `r`'s actuated joints (rad or
+    /// m, rad/s or m/s), in [`SimRobot::joint_names`] order.
+    pub fn joint_states(&self, r: usize) -> Vec<JointState> {
+        let a = &self.robots[r].actuators;
+        (0..a.drives.len())
+            .map(|i| a.state(&self.world, i))
+            .collect()
+    }
+
+    /// The effort each of robot `r`'s actuated joints exerted over the last
+    /// step, N m or N (an estimate: the servo law at the end-of-step state).
+    pub fn joint_efforts(&self, r: usize) -> Vec<f64> {
+        self.robots[r].actuators.efforts(&self.world, self.dt)
+    }
+
+    /// Every link of robot `r` with its pose in the world frame.
+    pub fn link_poses(&self, r: usize) -> Vec<(&str, Isometry3<f64>)> {
+        self.robots[r]
+            .links
+            .iter()
+            .map(|(name, body)| {
+                (
+                    name.as_str(),
+                    isometry_from_rapier(self.world.bodies[*body].position()),
+                )
+            })
+            .collect()
+    }
+}

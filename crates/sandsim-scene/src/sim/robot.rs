@@ -1,0 +1,91 @@
+//! A scene robot in a running simulation: its servos, controller and feet,
+//! and what can be read of and commanded to it.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{Point3, Vector3};
+use rapier3d::prelude::{PhysicsWorld, RigidBodyHandle};
+use sandsim_urdf::actuators::{Actuators, Command};
+use sandsim_urdf::controllers::Controller;
+
+/// A foot of a robot in the simulation.
+#[derive(Clone, Debug)]
+pub struct SimFoot {
+    /// Link name.
+    pub link: String,
+    /// The link's rigid body.
+    pub body: RigidBodyHandle,
+    /// Convex-hull vertices of the foot's parts, link frame, m (its lowest
+    /// point is one of them).
+    pub(crate) hull: Vec<Point3<f64>>,
+}
+
+/// A robot in the simulation.
+pub struct SimRobot {
+    /// Its name.
+    pub name: String,
+    /// Total mass from the URDF's inertials, kg.
+    pub mass: f64,
+    /// When its controller leaves the initial pose, s.
+    pub start: f64,
+    /// Where its root link starts, m, world frame.
+    pub start_position: Vector3<f64>,
+    /// Every link's name and body.
+    pub(crate) links: Vec<(String, RigidBodyHandle)>,
+    /// Commands from outside (e.g. ROS 2), by drive: they override the controller.
+    pub(crate) external: BTreeMap<usize, Command>,
+    pub(crate) actuators: Actuators,
+    pub(crate) controller: Controller,
+    /// The root link (no joint's child).
+    pub(crate) root: RigidBodyHandle,
+    pub(crate) feet: Vec<SimFoot>,
+}
+
+impl SimRobot {
+    /// Its feet, in order.
+    pub fn feet(&self) -> &[SimFoot] {
+        &self.feet
+    }
+
+    /// The names of its actuated joints, in URDF order (the order of every
+    /// joint array).
+    pub fn joint_names(&self) -> impl Iterator<Item = &str> {
+        self.actuators.drives.iter().map(|d| d.name.as_str())
+    }
+
+    /// Every link's name and rigid body.
+    pub fn links(&self) -> &[(String, RigidBodyHandle)] {
+        &self.links
+    }
+
+    /// Its root link's body.
+    pub fn root(&self) -> RigidBodyHandle {
+        self.root
+    }
+
+    /// The index of actuated joint `name`.
+    pub fn joint_index(&self, name: &str) -> Option<usize> {
+        self.actuators.index(name)
+    }
+
+    /// Drives joint `joint` (an index in [`SimRobot::joint_names`]) with
+    /// `command` from the next step on, instead of the built-in controller
+    /// (for good). Returns `false` for an unknown index or a non-finite command.
+    pub fn override_joint(&mut self, joint: usize, command: Command) -> bool {
+        if joint >= self.actuators.drives.len() || !command.is_finite() {
+            return false;
+        }
+        self.external.insert(joint, command);
+        true
+    }
+
+    /// Sets the joint commands for the step starting at `t` (s), before
+    /// rapier's step.
+    pub(crate) fn command(&mut self, t: f64, world: &mut PhysicsWorld, dt: f64) {
+        self.controller.update(t, &mut self.actuators, world);
+        for (&i, &c) in &self.external {
+            self.actuators.drives[i].command = c;
+        }
+        self.actuators.apply(world, dt);
+    }
+}

@@ -1,0 +1,94 @@
+//! Worlds built into the program, so that it runs from any folder: the
+//! default world (the hexapod of `worlds/hexapod.toml` with its URDF and leg
+//! mesh) and the paper's worlds of `sandsim figure`. They are copies of the
+//! repository's `worlds/` and `robots/` files, kept identical by a test.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+
+/// `worlds/hexapod.toml`: the RHex-style hexapod's tripod gait.
+pub const HEXAPOD_WORLD: &str = include_str!("../assets/hexapod.toml");
+/// `robots/hexapod/hexapod.urdf`.
+pub const HEXAPOD_URDF: &str = include_str!("../assets/robots/hexapod/hexapod.urdf");
+/// `robots/hexapod/c_leg.stl`.
+pub const HEXAPOD_LEG: &[u8] = include_bytes!("../assets/robots/hexapod/c_leg.stl");
+
+/// The lowering worlds of figures 1 and 2 with their U/Uc.
+pub const LOWERING_WORLDS: [(f64, &str, &str); 4] = [
+    (
+        -0.5,
+        "worlds/paper/lowering_u-0.5.toml",
+        include_str!("../assets/paper/lowering_u-0.5.toml"),
+    ),
+    (
+        0.0,
+        "worlds/paper/lowering_u0.toml",
+        include_str!("../assets/paper/lowering_u0.toml"),
+    ),
+    (
+        0.5,
+        "worlds/paper/lowering_u0.5.toml",
+        include_str!("../assets/paper/lowering_u0.5.toml"),
+    ),
+    (
+        0.8,
+        "worlds/paper/lowering_u0.8.toml",
+        include_str!("../assets/paper/lowering_u0.8.toml"),
+    ),
+];
+
+/// The impact worlds of figure 3 (and of the bench's drops).
+pub const IMPACT_WORLDS: [(&str, &str, &str); 2] = [
+    (
+        "sphere",
+        "worlds/paper/impact_sphere.toml",
+        include_str!("../assets/paper/impact_sphere.toml"),
+    ),
+    (
+        "cylinder",
+        "worlds/paper/impact_cylinder.toml",
+        include_str!("../assets/paper/impact_cylinder.toml"),
+    ),
+];
+
+/// A built-in world written out with its robot's files into a fresh folder
+/// (laid out as the repository is, `worlds/` beside `robots/`), removed
+/// again when dropped.
+pub struct DefaultWorld {
+    root: PathBuf,
+    /// The scene file.
+    pub path: PathBuf,
+}
+
+impl DefaultWorld {
+    /// Writes the default world under the system's temporary folder.
+    pub fn write() -> Result<DefaultWorld> {
+        let root = std::env::temp_dir().join(format!("sandsim-default-{}", std::process::id()));
+        let files: [(&str, &[u8]); 3] = [
+            ("worlds/hexapod.toml", HEXAPOD_WORLD.as_bytes()),
+            ("robots/hexapod/hexapod.urdf", HEXAPOD_URDF.as_bytes()),
+            ("robots/hexapod/c_leg.stl", HEXAPOD_LEG),
+        ];
+        let world = DefaultWorld {
+            path: root.join(files[0].0),
+            root,
+        };
+        for (name, bytes) in files {
+            let path = world.root.join(name);
+            if let Some(folder) = path.parent() {
+                std::fs::create_dir_all(folder)
+                    .with_context(|| format!("cannot create {}", folder.display()))?;
+            }
+            std::fs::write(&path, bytes)
+                .with_context(|| format!("cannot write {}", path.display()))?;
+        }
+        Ok(world)
+    }
+}
+
+impl Drop for DefaultWorld {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.root);
+    }
+}
