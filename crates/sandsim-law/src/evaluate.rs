@@ -39,41 +39,14 @@ use nalgebra::{Point3, Vector3};
 use crate::drag::drag;
 use crate::facets::FacetMesh;
 use crate::frame::Frame;
-use crate::kernel::Kernel;
 use crate::medium::{Effect, Law, Medium};
 use crate::normal::{count_submerged, normal_law};
+use crate::options::EvalOptions;
 use crate::tangential::{integrate_region, DepthAccumulator};
 use crate::wrench::{BodyState, EvalStats, Evaluation, Wrench};
 
 /// Relative width of the band of normal velocities treated as neutral (see the module doc).
 pub const NEUTRAL_TOLERANCE: f64 = 1e-9;
-
-/// How an evaluation is computed. None of these change what is integrated,
-/// only how: the default is the fastest on this CPU.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct EvalOptions {
-    /// The compiled lane loop (default [`Kernel::Auto`]).
-    pub kernel: Kernel,
-    /// Sum groups of neighbouring facets that are wholly submerged and wholly
-    /// leading (or trailing) in closed form (default on); off, every facet
-    /// goes through the lane loop (the same integral, summed in another order).
-    pub group_sums: bool,
-    /// With the `parallel` feature, split meshes of at least
-    /// [`PARALLEL_MIN_FACETS`](crate::PARALLEL_MIN_FACETS) facets over
-    /// rayon's threads (default on; the same result to the bit). Without the
-    /// feature it does nothing.
-    pub parallel: bool,
-}
-
-impl Default for EvalOptions {
-    fn default() -> Self {
-        EvalOptions {
-            kernel: Kernel::Auto,
-            group_sums: true,
-            parallel: true,
-        }
-    }
-}
 
 /// Granular wrench on `facets` in `medium` for the body state `state`.
 ///

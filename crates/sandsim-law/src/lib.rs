@@ -42,16 +42,17 @@ mod kernel;
 mod medium;
 pub mod mesh;
 mod normal;
+mod options;
 mod tangential;
 mod wrench;
 
 pub use evaluate::{
-    evaluate, evaluate_with, try_evaluate, try_evaluate_with, EvalOptions, StateError,
-    NEUTRAL_TOLERANCE,
+    evaluate, evaluate_with, try_evaluate, try_evaluate_with, StateError, NEUTRAL_TOLERANCE,
 };
 pub use facets::FacetMesh;
 pub use kernel::Kernel;
 pub use medium::{Effect, Effects, Law, Medium, MediumError, MediumParams};
 pub use mesh::{MeshError, MeshReport, TriMesh};
 pub use normal::PARALLEL_MIN_FACETS;
+pub use options::EvalOptions;
 pub use wrench::{BodyState, EvalStats, Evaluation, Wrench};

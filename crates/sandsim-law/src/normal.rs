@@ -5,10 +5,10 @@
 use nalgebra::Vector3;
 
 use crate::clip::{clip_region, facet_triangle, polygon_moments, whole_facet_moments, PVtx};
-use crate::evaluate::EvalOptions;
 use crate::facets::{FacetMesh, Pack, GROUP};
 use crate::frame::Frame;
 use crate::kernel::{normal_law_lanes, LaneFrame};
+use crate::options::EvalOptions;
 
 /// Facet groups per chunk of the normal law: the chunks' sums are added in
 /// order, serial or parallel, so the result never depends on threads.

@@ -38,7 +38,6 @@ mod record;
 mod sim;
 
 pub use build::body::{body_facets, exact_final_depth};
-pub use build::ToleranceChoice;
 pub use check::{
     Shape, ANGULAR_SPEED_MAX, COORDINATE_MAX, DEFAULT_EDGE_FRACTION, LENGTH_MAX, LENGTH_MIN,
     SPEED_MAX, STEPS_MAX, TIMESTEP_MAX, TIMESTEP_MIN,
@@ -53,7 +52,7 @@ pub use record::{
     file_stem, BodyRun, BodySummary, FootRun, FootSample, Recorder, Recording, RobotRun,
     RobotSample, RobotSummary, Sample, Summary, WriteError, MAX_SAMPLES, REST_SPEED,
 };
-pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot};
+pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, ToleranceChoice};
 
 /// Builds `scene` and runs it to its duration with a [`Recorder`] (and any
 /// further `observers`, called after it); returns the recording.

@@ -1,7 +1,7 @@
 //! Observers watch a simulation step by step: the recording, the ROS 2 link
 //! and a progress bar are observers; so is anything a user writes.
 
-use crate::error::ObserverError;
+use crate::error::{ObserverError, SimError};
 use crate::sim::Sim;
 
 /// Something that watches (and may steer) a run of [`Sim::run`].
@@ -45,6 +45,29 @@ pub trait Observer {
     /// After the last step.
     fn finish(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
         let _ = sim;
+        Ok(())
+    }
+}
+
+impl Sim {
+    /// Runs the scene's duration from where the simulation stands, calling
+    /// `observers` in order (see [`Observer`]).
+    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<(), SimError> {
+        for o in observers.iter_mut() {
+            o.start(self)?;
+        }
+        while self.steps_taken() < self.steps_total() {
+            for o in observers.iter_mut() {
+                o.before_step(self)?;
+            }
+            self.step()?;
+            for o in observers.iter_mut() {
+                o.after_step(self)?;
+            }
+        }
+        for o in observers.iter_mut() {
+            o.finish(self)?;
+        }
         Ok(())
     }
 }

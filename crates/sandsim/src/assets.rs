@@ -6,6 +6,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use sandsim_scene::Scene;
+
+use crate::failure::Failure;
 
 /// `worlds/hexapod.toml`: the RHex-style hexapod's tripod gait.
 pub const HEXAPOD_WORLD: &str = include_str!("../assets/hexapod.toml");
@@ -91,4 +94,12 @@ impl Drop for DefaultWorld {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.root);
     }
+}
+
+/// A built-in world, named `<path> (built in)` in errors.
+pub fn built_in(path: &str, text: &str) -> Result<Scene, Failure> {
+    Ok(sandsim_scene::parse(
+        text,
+        PathBuf::from(format!("{path} (built in)")),
+    )?)
 }

@@ -6,9 +6,10 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::{Parser, Subcommand};
 use sandsim_scene::model::Ros2;
-use sandsim_scene::SceneError;
 
 use crate::assets::DefaultWorld;
+use crate::failure::Failure;
+use crate::report::print_report;
 use crate::run::{run_world, RunOptions};
 use crate::{bench, figure, text, validate};
 
@@ -95,33 +96,6 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-}
-
-/// What went wrong, and with which exit status.
-#[derive(Debug)]
-pub enum Failure {
-    /// Bad input (scene, mesh, arguments): status 2.
-    Input(String),
-    /// A check missed or an output could not be written: status 1.
-    Runtime(anyhow::Error),
-}
-
-impl From<SceneError> for Failure {
-    fn from(e: SceneError) -> Self {
-        Failure::Input(e.to_string())
-    }
-}
-
-impl From<anyhow::Error> for Failure {
-    fn from(e: anyhow::Error) -> Self {
-        Failure::Runtime(e)
-    }
-}
-
-impl From<std::io::Error> for Failure {
-    fn from(e: std::io::Error) -> Self {
-        Failure::Runtime(e.into())
-    }
 }
 
 /// Runs the command line; `Ok(true)` for success, `Ok(false)` for a failed check.
@@ -236,31 +210,6 @@ fn default_out(world: &Path) -> PathBuf {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| "run".into());
     PathBuf::from("out").join(stem)
-}
-
-/// Prints `json` if given, else `text`, `heading` and the files written.
-pub fn print_report(
-    json: Option<&serde_json::Value>,
-    text: &str,
-    heading: &str,
-    written: &[PathBuf],
-) -> Result<(), Failure> {
-    let mut stdout = std::io::stdout().lock();
-    match json {
-        Some(v) => writeln!(
-            stdout,
-            "{}",
-            serde_json::to_string_pretty(v).context("json")?
-        )?,
-        None => {
-            write!(stdout, "{text}")?;
-            writeln!(stdout, "{heading}")?;
-            for f in written {
-                writeln!(stdout, "  {}", f.display())?;
-            }
-        }
-    }
-    Ok(())
 }
 
 /// `sandsim force`: the initial wrenches as JSON or text.

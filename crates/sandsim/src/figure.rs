@@ -22,10 +22,10 @@ use serde_json::{json, Value};
 
 use sandsim_scene::{Recording, Scene};
 
-use crate::assets::{IMPACT_WORLDS, LOWERING_WORLDS};
-use crate::cli::Failure;
+use crate::assets::{built_in, IMPACT_WORLDS, LOWERING_WORLDS};
+use crate::failure::Failure;
 use crate::plot::{xy_plot, Series};
-use crate::run::sim_failure;
+use crate::run::simulate;
 
 /// The airflows of figure 3, U/Uc.
 pub const FIGURE3_AIRFLOWS: [f64; 9] = [-1.0, -0.5, 0.0, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95];
@@ -53,25 +53,12 @@ pub struct FigureReport {
     pub passed: bool,
 }
 
-/// A built-in world, named `<path> (built in)` in errors.
-pub fn built_in(path: &str, text: &str) -> Result<Scene, Failure> {
-    Ok(sandsim_scene::parse(
-        text,
-        PathBuf::from(format!("{path} (built in)")),
-    )?)
-}
-
 /// The scene with its airflow replaced by `airflow` (U/Uc), validated.
 pub fn with_airflow(scene: &Scene, airflow: f64) -> Result<Scene, Failure> {
     let mut scene = scene.clone();
     scene.medium.airflow = airflow;
     scene.validate()?;
     Ok(scene)
-}
-
-/// Simulates `scene` to its duration.
-pub fn simulate(scene: &Scene) -> Result<Recording, Failure> {
-    sandsim_scene::simulate(scene, &mut []).map_err(|e| sim_failure(&scene.file, e))
 }
 
 /// Runs `jobs` on up to two threads (the machines we target have two cores).

@@ -10,9 +10,11 @@
 pub mod assets;
 pub mod bench;
 pub mod cli;
+pub mod failure;
 pub mod figure;
 pub mod plot;
 pub mod progress;
+pub mod report;
 pub mod run;
 pub mod text;
 pub mod validate;

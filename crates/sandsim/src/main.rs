@@ -3,7 +3,8 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-use sandsim::cli::{run, Cli, Failure};
+use sandsim::cli::{run, Cli};
+use sandsim::failure::Failure;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();

@@ -9,8 +9,9 @@ use sandsim_ros2::link::{LinkError, Ros2Link};
 use sandsim_scene::model::Ros2;
 use sandsim_scene::{Observer, Recorder, Recording, Scene, Sim, SimError};
 
-use crate::cli::{print_report, Failure};
+use crate::failure::Failure;
 use crate::plot::{xy_plot, Series};
+use crate::report::print_report;
 use crate::text::summary_text;
 
 /// What a run is asked for beyond its scene.
@@ -193,4 +194,9 @@ pub fn write_outputs(
     )?;
     written.push(depth_path);
     Ok(written)
+}
+
+/// Simulates `scene` to its duration with the recording alone.
+pub fn simulate(scene: &Scene) -> Result<Recording, Failure> {
+    sandsim_scene::simulate(scene, &mut []).map_err(|e| sim_failure(&scene.file, e))
 }

@@ -77,6 +77,7 @@
 
 #![warn(missing_docs)]
 
+mod checks;
 mod io;
 mod prepare;
 mod primitives;

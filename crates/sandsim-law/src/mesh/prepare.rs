@@ -5,11 +5,12 @@
 
 use nalgebra::Point3;
 
+use super::checks::{degenerate, validate};
 use super::slivers::Repair;
 use super::topology::{analyze, outward_reversals, Components};
 use super::{
-    bounding_box_of, corners, tri_area, weld, MeshError, MeshReport, TriMesh,
-    COLLAPSE_LENGTH_RATIO, DEGENERATE_AREA_RATIO, ZERO_VOLUME_RATIO,
+    bounding_box_of, weld, MeshError, MeshReport, TriMesh, COLLAPSE_LENGTH_RATIO,
+    DEGENERATE_AREA_RATIO, ZERO_VOLUME_RATIO,
 };
 
 impl TriMesh {
@@ -199,49 +200,12 @@ impl TriMesh {
     }
 }
 
-/// Step 1 of [`TriMesh::prepare`].
-pub(super) fn validate(mesh: &TriMesh) -> Result<(), MeshError> {
-    if mesh.triangles.is_empty() {
-        return Err(MeshError::NoTriangles);
-    }
-    if mesh.vertices.len() > u32::MAX as usize {
-        return Err(MeshError::TooManyVertices {
-            count: mesh.vertices.len(),
-        });
-    }
-    if let Some(index) = mesh
-        .vertices
-        .iter()
-        .position(|p| !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()))
-    {
-        return Err(MeshError::NonFiniteVertex { index });
-    }
-    for (triangle, t) in mesh.triangles.iter().enumerate() {
-        if let Some(&index) = t.iter().find(|&&i| i as usize >= mesh.vertices.len()) {
-            return Err(MeshError::IndexOutOfRange {
-                triangle,
-                index,
-                vertex_count: mesh.vertices.len(),
-            });
-        }
-    }
-    Ok(())
-}
-
 /// Bounding-box diagonal (m) of the vertices the triangles use.
 fn referenced_diagonal(vertices: &[Point3<f64>], tris: &[[u32; 3]]) -> f64 {
     let used = tris
         .iter()
         .flat_map(|t| t.iter().filter_map(|&i| vertices.get(i as usize).copied()));
     bounding_box_of(used).map_or(0.0, |(lo, hi)| (hi - lo).norm())
-}
-
-pub(super) fn area_of(vertices: &[Point3<f64>], t: &[u32; 3]) -> f64 {
-    corners(vertices, t).map_or(0.0, |[a, b, c]| tri_area(&a, &b, &c))
-}
-
-pub(super) fn degenerate(vertices: &[Point3<f64>], t: &[u32; 3], threshold: f64) -> bool {
-    area_of(vertices, t) <= threshold
 }
 
 /// Removes unused vertices and renumbers the rest in order of first use by

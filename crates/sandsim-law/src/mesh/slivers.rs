@@ -6,7 +6,7 @@ use std::collections::{HashMap, VecDeque};
 
 use nalgebra::{Point3, Vector3};
 
-use super::prepare::degenerate;
+use super::checks::degenerate;
 use super::{area_normal, COLLAPSE_LENGTH_RATIO};
 
 /// Step 6: removes zero-area triangles from a closed, manifold, consistently

@@ -7,7 +7,7 @@ use std::f64::consts::PI;
 
 use nalgebra::Point3;
 
-use super::prepare::validate;
+use super::checks::validate;
 use super::{bounding_box_of, corners, tet6, tri_area, weld, MeshError, TriMesh};
 
 /// Consistent orientation and connected components of a closed manifold.

@@ -9,26 +9,12 @@ use sandsim_law::{FacetMesh, Medium, TriMesh};
 use sandsim_rapier::adapter::{collider_offset, vector_from_rapier, vector_to_rapier};
 use sandsim_rapier::{staggered_velocity, GranularForces};
 
-use crate::build::Place;
+use super::place::Place;
 use crate::check::{CheckedBody, ResolutionChoice, Shape};
 use crate::error::SceneError;
 use crate::exact::{exact_depth, upright_intruder, Drop};
 use crate::model::{Motion, Scene};
-use crate::sim::SimBody;
-
-/// A resolution chosen for a force tolerance by
-/// [`sandsim_exact::accuracy::resolution_for`]: the coarsest facet edge of
-/// its ladder whose largest relative force error over its check states
-/// (depths, tilts, oblique motion) is within the tolerance.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct ToleranceChoice {
-    /// The relative force tolerance asked for.
-    pub requested: f64,
-    /// The largest error measured over the check states.
-    pub worst_error: f64,
-    /// Facets of the chosen mesh.
-    pub facets: usize,
-}
+use crate::sim::{SimBody, ToleranceChoice};
 
 /// A body's closed triangle mesh in its body frame (m) and, if it was sized
 /// for a tolerance, the choice.

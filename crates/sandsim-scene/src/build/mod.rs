@@ -2,42 +2,20 @@
 //! and substeps, the bed's floor, the bodies and the robots.
 
 pub(crate) mod body;
+mod place;
 pub(crate) mod robot;
 
 use std::collections::HashSet;
-use std::path::Path;
 
 use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
 use sandsim_rapier::adapter::vector_to_rapier;
 use sandsim_rapier::GranularForces;
 
-pub use body::ToleranceChoice;
+pub(crate) use place::Place;
 
 use crate::error::SceneError;
 use crate::model::Scene;
 use crate::sim::Sim;
-
-/// Where in a scene file an error is: the file and a field such as `bodies[2]`.
-pub(crate) struct Place<'a> {
-    pub file: &'a Path,
-    pub field: String,
-}
-
-impl<'a> Place<'a> {
-    pub fn new(file: &'a Path, field: String) -> Self {
-        Place { file, field }
-    }
-
-    /// An error about the sub-field `sub`, e.g. `bodies[2].mass`.
-    pub fn at(&self, sub: &str, message: impl Into<String>) -> SceneError {
-        SceneError::new(self.file, format!("{}.{sub}", self.field), message)
-    }
-
-    /// An error about the whole item.
-    pub fn whole(&self, message: impl Into<String>) -> SceneError {
-        SceneError::new(self.file, self.field.clone(), message)
-    }
-}
 
 impl Sim {
     /// Builds the world of `scene` (validated again first): every body's

@@ -13,7 +13,7 @@ use sandsim_urdf::controllers::Controller;
 use sandsim_urdf::urdf_rs::{Joint, JointType};
 use sandsim_urdf::{describe, RobotDescription, UrdfError};
 
-use crate::build::Place;
+use super::place::Place;
 use crate::check::CheckedRobot;
 use crate::error::SceneError;
 use crate::model::{Robot, Scene};

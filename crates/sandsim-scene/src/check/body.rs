@@ -5,7 +5,9 @@ use std::path::PathBuf;
 use nalgebra::{Isometry3, Translation3, Vector3};
 use sandsim_exact::accuracy::ExactShape;
 
-use super::{num, Fail, ANGULAR_SPEED_MAX, COORDINATE_MAX, LENGTH_MAX, LENGTH_MIN, SPEED_MAX};
+use super::rules::{
+    num, Fail, ANGULAR_SPEED_MAX, COORDINATE_MAX, LENGTH_MAX, LENGTH_MIN, SPEED_MAX,
+};
 use crate::error::SceneError;
 use crate::model::{Body, Motion, Scene, ShapeKind};
 

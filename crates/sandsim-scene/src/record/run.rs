@@ -3,7 +3,7 @@
 use nalgebra::Vector3;
 use sandsim_exact::analytic::Intruder;
 
-use crate::build::ToleranceChoice;
+use crate::sim::ToleranceChoice;
 
 /// One recorded instant of a body (SI units, world frame).
 #[derive(Clone, Copy, Debug, PartialEq)]

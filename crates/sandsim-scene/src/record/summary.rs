@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::run::{FootRun, Recording, RobotRun};
-use crate::build::ToleranceChoice;
+use crate::sim::ToleranceChoice;
 
 /// The summary of a run (deterministic: no wall time in it).
 #[derive(Clone, Debug, Serialize)]

@@ -5,7 +5,6 @@ use rapier3d::prelude::RigidBodyHandle;
 use sandsim_exact::analytic::Intruder;
 use sandsim_law::FacetMesh;
 
-use crate::build::ToleranceChoice;
 use crate::model::Motion;
 
 /// A scene body in the simulation.
@@ -60,4 +59,18 @@ impl BodyReading {
             && self.velocity.iter().all(|x| x.is_finite())
             && self.angular_velocity.iter().all(|x| x.is_finite())
     }
+}
+
+/// A resolution chosen for a force tolerance by
+/// [`sandsim_exact::accuracy::resolution_for`]: the coarsest facet edge of
+/// its ladder whose largest relative force error over its check states
+/// (depths, tilts, oblique motion) is within the tolerance.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct ToleranceChoice {
+    /// The relative force tolerance asked for.
+    pub requested: f64,
+    /// The largest error measured over the check states.
+    pub worst_error: f64,
+    /// Facets of the chosen mesh.
+    pub facets: usize,
 }

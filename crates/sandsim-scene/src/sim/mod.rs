@@ -13,18 +13,17 @@ use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
 use sandsim_rapier::{GranularForces, PluginStats};
 use sandsim_urdf::actuators::JointState;
 
-pub use body::{BodyReading, SimBody};
+pub use body::{BodyReading, SimBody, ToleranceChoice};
 pub use robot::{SimFoot, SimRobot};
 
 use crate::error::SimError;
 use crate::exact::lowest_point;
 use crate::model::Scene;
-use crate::observer::Observer;
 
 /// A scene's world, stepped in rapier3d with the granular forces of
 /// [`sandsim_rapier`]. Build one with [`Sim::build`]; step it with
 /// [`Sim::step`] or run it to the scene's duration with observers with
-/// [`Sim::run`].
+/// [`Sim::run`](crate::Sim::run).
 pub struct Sim {
     file: PathBuf,
     world: PhysicsWorld,
@@ -168,27 +167,6 @@ impl Sim {
             if !self.base_position(i).iter().all(|x| x.is_finite()) {
                 return Err(non_finite(format!("robot {:?}", r.name)));
             }
-        }
-        Ok(())
-    }
-
-    /// Runs the scene's duration from where the simulation stands, calling
-    /// `observers` in order (see [`Observer`]).
-    pub fn run(&mut self, observers: &mut [&mut dyn Observer]) -> Result<(), SimError> {
-        for o in observers.iter_mut() {
-            o.start(self)?;
-        }
-        while self.steps_taken < self.steps_total {
-            for o in observers.iter_mut() {
-                o.before_step(self)?;
-            }
-            self.step()?;
-            for o in observers.iter_mut() {
-                o.after_step(self)?;
-            }
-        }
-        for o in observers.iter_mut() {
-            o.finish(self)?;
         }
         Ok(())
     }

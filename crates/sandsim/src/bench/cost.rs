@@ -11,7 +11,7 @@ use sandsim_law::{evaluate, BodyState, Effect, Effects, FacetMesh, Medium, Mediu
 use sandsim_rapier::GranularForces;
 use serde_json::{json, Value};
 
-use super::seconds_per_call;
+use super::measure::seconds_per_call;
 
 /// A UV sphere of about `target` facets, radius 5 cm.
 pub(super) fn sphere(target: usize) -> Result<FacetMesh> {

@@ -9,9 +9,14 @@ use sandsim_exact::accuracy::{self, Case, ExactShape};
 use sandsim_law::{evaluate, FacetMesh, Medium};
 use serde_json::{json, Value};
 
-use super::{log_slope, seconds_per_call, FACETS_MAX, FACETS_MAX_QUICK};
+use super::measure::{log_slope, seconds_per_call};
 use crate::assets::IMPACT_WORLDS;
-use crate::cli::Failure;
+use crate::failure::Failure;
+
+/// Largest mesh of the force section, facets (the quick run: [`FACETS_MAX_QUICK`]).
+pub const FACETS_MAX: usize = 300_000;
+/// Largest mesh of the force section in a quick run, facets.
+pub const FACETS_MAX_QUICK: usize = 20_000;
 
 /// Errors below this are rounding (the box's facets are exact).
 pub(super) const ROUNDING: f64 = 1e-12;
@@ -129,7 +134,7 @@ pub(super) fn dynamics_section(quick: bool) -> Result<(Vec<DropRow>, Orders), Fa
     let mut rows = Vec::new();
     let mut orders = Vec::new();
     for (shape, path, text) in IMPACT_WORLDS {
-        let base = crate::figure::built_in(path, text)?;
+        let base = crate::assets::built_in(path, text)?;
         for &n in divisions {
             let mut mine = Vec::new();
             for &dt in dts {
@@ -143,7 +148,7 @@ pub(super) fn dynamics_section(quick: bool) -> Result<(Vec<DropRow>, Orders), Fa
                     }
                 }
                 let start = Instant::now();
-                let result = crate::figure::simulate(&scene)?;
+                let result = crate::run::simulate(&scene)?;
                 let wall = start.elapsed().as_secs_f64();
                 let depths: Vec<(f64, f64)> = result
                     .bodies

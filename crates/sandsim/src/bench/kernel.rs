@@ -11,7 +11,7 @@ use rapier3d::prelude::*;
 use sandsim_law::{evaluate, evaluate_with, BodyState, EvalOptions, FacetMesh, Medium};
 use serde_json::{json, Value};
 
-use super::seconds_per_call;
+use super::measure::seconds_per_call;
 
 /// The NumPy reference of the law (exact clipping, vectorised over facets):
 /// `crates/sandsim/src/bench/numpy_law.py`, written beside the case it reads.

@@ -25,27 +25,22 @@
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, Context, Result};
-use rapier3d::prelude::*;
 use serde_json::{json, Value};
 
-use crate::cli::Failure;
+use crate::failure::Failure;
 use crate::plot::{loglog_plot, Series};
 
 mod cost;
 mod errors;
 mod kernel;
+mod measure;
 
 use cost::effects_section;
 use errors::{dynamics_section, force_section, ROUNDING};
+pub use errors::{FACETS_MAX, FACETS_MAX_QUICK};
 use kernel::kernel_section;
-
-/// Largest mesh of the force section, facets (the quick run: [`FACETS_MAX_QUICK`]).
-pub const FACETS_MAX: usize = 300_000;
-/// Largest mesh of the force section in a quick run, facets.
-pub const FACETS_MAX_QUICK: usize = 20_000;
 
 /// Markers of the section `--readme` replaces.
 pub const README_BEGIN: &str = "<!-- sandsim bench: begin -->";
@@ -71,47 +66,6 @@ pub struct Report {
     pub markdown: String,
     /// Files written.
     pub written: Vec<PathBuf>,
-}
-
-/// Seconds per call of `f`: the median over 5 rounds of the mean over as
-/// many calls as fill `budget / 5` (at least one).
-pub(super) fn seconds_per_call(budget: Duration, mut f: impl FnMut()) -> f64 {
-    f(); // warm caches and lazy tables
-    let round = budget / 5;
-    let mut means: Vec<f64> = (0..5)
-        .map(|_| {
-            let start = Instant::now();
-            let mut calls = 0u32;
-            while calls == 0 || start.elapsed() < round {
-                f();
-                calls += 1;
-            }
-            start.elapsed().as_secs_f64() / calls as f64
-        })
-        .collect();
-    means.sort_by(f64::total_cmp);
-    means[2]
-}
-
-/// Least-squares slope of log(y) against log(x) over the finite, positive
-/// points with `y > floor` (at least 3); `None` if too few.
-pub(super) fn log_slope(points: &[(f64, f64)], floor: f64) -> Option<f64> {
-    let pts: Vec<(f64, f64)> = points
-        .iter()
-        .filter(|(x, y)| x.is_finite() && y.is_finite() && *x > 0.0 && *y > floor)
-        .map(|(x, y)| (x.ln(), y.ln()))
-        .collect();
-    if pts.len() < 3 {
-        return None;
-    }
-    let n = pts.len() as f64;
-    let (mx, my) = (
-        pts.iter().map(|p| p.0).sum::<f64>() / n,
-        pts.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-    Some(sxy / sxx)
 }
 
 pub(super) fn sci(x: f64) -> String {
