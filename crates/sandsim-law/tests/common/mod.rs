@@ -2,6 +2,8 @@
 //! (brute force over point triples, coplanar faces merged), poses, bodies.
 #![allow(dead_code)]
 
+pub mod meshes;
+
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use sandsim_law::{BodyState, TriMesh};
 

@@ -1,0 +1,70 @@
+//! The error contract of bad input, checked through `sandsim force`: exit
+//! status 2, nothing on stdout, one line on stderr naming the file and the
+//! field, no file written.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A fresh folder for one test, under cargo's per-target temporary directory.
+pub fn workdir(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("bad_input")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+pub fn listing(dir: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Runs `sandsim force WORLD --json` on `scene` (plus extra files) and checks the
+/// error contract; returns the stderr line.
+pub fn rejects(name: &str, scene: &str, extra: &[(&str, &[u8])], field: &str) -> String {
+    let dir = workdir(name);
+    let world = dir.join("world.toml");
+    std::fs::write(&world, scene).unwrap();
+    for (file, bytes) in extra {
+        std::fs::write(dir.join(file), bytes).unwrap();
+    }
+    let before = listing(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("force")
+        .arg(&world)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{name}: status {:?}, stderr {stderr}",
+        out.status
+    );
+    assert!(out.stdout.is_empty(), "{name}: wrote to stdout");
+    assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{name}: expected one line, got {stderr:?}");
+    assert!(
+        lines[0].contains("world.toml"),
+        "{name}: file not named: {}",
+        lines[0]
+    );
+    assert!(
+        lines[0].contains(field),
+        "{name}: field {field} not named: {}",
+        lines[0]
+    );
+    assert_eq!(listing(&dir), before, "{name}: files were written");
+    lines[0].to_string()
+}
+
+pub const SPHERE: &str =
+    "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.02\nvelocity = [0.0, 0.0, -0.1]\n";
