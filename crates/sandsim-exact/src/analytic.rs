@@ -2,7 +2,7 @@
 //!
 //! `depth` is the depth of the intruder's lowest point below the free surface (m);
 //! `k` is the pressure gradient `K = alpha mu rho g (1 - U/Uc)` (N/m^3, see
-//! [`Medium::pressure_gradient`](crate::Medium::pressure_gradient)); `c_rho` is
+//! [`Medium::pressure_gradient`](sandsim_law::Medium::pressure_gradient)); `c_rho` is
 //! `C rho` (kg/m^3). Forces are in N and point up (they resist the descent). A
 //! depth <= 0 gives zero.
 //!

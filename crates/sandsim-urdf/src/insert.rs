@@ -36,7 +36,7 @@ pub struct FootHandles {
     pub link: String,
     /// The link's rigid body.
     pub body: RigidBodyHandle,
-    /// The colliders the plugin tracks, one per part of [`Foot::parts`]
+    /// The colliders the plugin tracks, one per part of [`Foot::parts`](crate::Foot::parts)
     /// (sensors in the link frame: they carry the granular force, contacts
     /// go through the link's collision shapes).
     pub colliders: Vec<ColliderHandle>,

@@ -6,7 +6,7 @@
 //! row says otherwise; ratios compare figures of the same run.
 //!
 //! Sections:
-//! - **force**: for each case of [`accuracy::cases`] at facet edges `size/n`
+//! - **force**: for each case of [`sandsim_exact::accuracy::cases`] at facet edges `size/n`
 //!   (n = 2, 4, ..., 512 up to [`FACETS_MAX`]): facets, the largest relative
 //!   force error over the case's states, time per evaluation, facets per
 //!   second; the convergence order (least-squares slope of log error against
