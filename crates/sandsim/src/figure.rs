@@ -18,7 +18,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use sandsim_law::Medium;
-use serde_json::{json, Value};
+use serde::Serialize;
+use serde_json::Value;
 
 use sandsim_scene::{Recording, Scene};
 
@@ -59,6 +60,47 @@ pub fn with_airflow(scene: &Scene, airflow: f64) -> Result<Scene, Failure> {
     scene.medium.airflow = airflow;
     scene.validate()?;
     Ok(scene)
+}
+
+/// `figureN.json` of figures 1 and 2.
+#[derive(Serialize)]
+struct LoweringFigure {
+    figure: u8,
+    /// Largest relative error accepted.
+    tolerance: f64,
+    passed: bool,
+    curves: Vec<LoweringCurve>,
+}
+
+/// One intruder's lowering curve at one airflow.
+#[derive(Serialize)]
+struct LoweringCurve {
+    intruder: String,
+    /// U/Uc.
+    airflow: f64,
+    max_relative_error: f64,
+}
+
+/// `figure3.json`.
+#[derive(Serialize)]
+struct ImpactFigure {
+    figure: u8,
+    /// Largest relative error accepted.
+    tolerance: f64,
+    passed: bool,
+    points: Vec<ImpactRow>,
+}
+
+/// One drop at one airflow (depths and heights in m).
+#[derive(Serialize)]
+struct ImpactRow {
+    intruder: String,
+    body: String,
+    height: f64,
+    airflow: f64,
+    final_depth: f64,
+    exact_final_depth: f64,
+    relative_error: f64,
 }
 
 /// Runs `jobs` on up to two threads (the machines we target have two cores).
@@ -203,7 +245,11 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
                 "  {name:<20} {airflow:>7} {worst:>12.2e}{}\n",
                 if ok { "" } else { "  MISS" }
             ));
-            rows.push(json!({"intruder": name, "airflow": airflow, "max_relative_error": worst}));
+            rows.push(LoweringCurve {
+                intruder: name.clone(),
+                airflow: *airflow,
+                max_relative_error: worst,
+            });
             let series = plots.entry(family(&name)).or_default();
             let first = *airflow == worlds[0].0;
             series.push(Series {
@@ -242,7 +288,13 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
         xy_plot(&path, &title, "depth of the lowest point (m)", y, series)?;
         written.push(path);
     }
-    let json = json!({"figure": number, "tolerance": LOWERING_TOLERANCE, "passed": passed, "curves": rows});
+    let json = serde_json::to_value(LoweringFigure {
+        figure: number,
+        tolerance: LOWERING_TOLERANCE,
+        passed,
+        curves: rows,
+    })
+    .map_err(anyhow::Error::from)?;
     written.push(write_json(out, number, &json)?);
     Ok(FigureReport {
         text,
@@ -342,10 +394,15 @@ pub fn impact(out: &Path, airflows: &[f64]) -> Result<FigureReport, Failure> {
             err,
             if ok { "" } else { "  MISS" }
         ));
-        rows.push(json!({
-            "intruder": p.shape, "body": p.body, "height": p.height, "airflow": p.airflow,
-            "final_depth": p.simulated, "exact_final_depth": p.exact, "relative_error": err,
-        }));
+        rows.push(ImpactRow {
+            intruder: p.shape.clone(),
+            body: p.body.clone(),
+            height: p.height,
+            airflow: p.airflow,
+            final_depth: p.simulated,
+            exact_final_depth: p.exact,
+            relative_error: err,
+        });
     }
     let mut written = Vec::new();
     for (shape, path, source) in IMPACT_WORLDS {
@@ -389,8 +446,13 @@ pub fn impact(out: &Path, airflows: &[f64]) -> Result<FigureReport, Failure> {
         )?;
         written.push(path);
     }
-    let json =
-        json!({"figure": 3, "tolerance": IMPACT_TOLERANCE, "passed": passed, "points": rows});
+    let json = serde_json::to_value(ImpactFigure {
+        figure: 3,
+        tolerance: IMPACT_TOLERANCE,
+        passed,
+        points: rows,
+    })
+    .map_err(anyhow::Error::from)?;
     written.push(write_json(out, 3, &json)?);
     Ok(FigureReport {
         text,

@@ -10,7 +10,7 @@ use sandsim_exact::validation::{
     convergence_order, max_error, paper_intruders, sweep, PaperIntruder, Sample,
 };
 use sandsim_law::{Law, Medium, MediumParams};
-use serde_json::json;
+use serde::Serialize;
 
 use crate::plot::{xy_plot, Series};
 use sandsim_scene::DEFAULT_EDGE_FRACTION;
@@ -34,12 +34,49 @@ pub struct Report {
     pub written: Vec<PathBuf>,
 }
 
+/// `validate.json`.
+#[derive(Serialize)]
+struct ValidateJson {
+    passed: bool,
+    /// K, N/m^3.
+    pressure_gradient: f64,
+    validation_edge_fraction: f64,
+    default_edge_fraction: f64,
+    intruders: Vec<Row>,
+    airflow: Vec<AirflowRow>,
+    convergence: Vec<OrderRow>,
+}
+
+/// One intruder's largest relative errors.
+#[derive(Serialize)]
 struct Row {
+    #[serde(rename = "name")]
     label: String,
     facets: usize,
+    #[serde(rename = "normal_error")]
     normal: f64,
+    #[serde(rename = "tangential_error")]
     tangential: f64,
+    #[serde(rename = "default_resolution_error")]
     default_resolution: f64,
+}
+
+/// The quasi-static force at one airflow (N) against the one without.
+#[derive(Serialize)]
+struct AirflowRow {
+    airflow: f64,
+    force: f64,
+    ratio: f64,
+    error: f64,
+}
+
+/// The tessellation error's convergence for one intruder.
+#[derive(Serialize)]
+struct OrderRow {
+    intruder: &'static str,
+    coarse_error: f64,
+    fine_error: f64,
+    order: f64,
 }
 
 /// Runs every check; writes plots and `validate.json` into `out`.
@@ -121,7 +158,12 @@ pub fn run(out: &Path) -> Result<Report> {
             1.0 - u,
             if ok { "ok" } else { "MISS" }
         )?;
-        airflow_json.push(json!({"airflow": u, "force": f, "ratio": f / base, "error": err}));
+        airflow_json.push(AirflowRow {
+            airflow: u,
+            force: f,
+            ratio: f / base,
+            error: err,
+        });
     }
     // Convergence order of the tessellation error.
     writeln!(text)?;
@@ -140,22 +182,23 @@ pub fn run(out: &Path) -> Result<Report> {
             "  {label:<22} error {e0:.3e} -> {e1:.3e}: order {order:.3}  {}",
             if ok { "ok" } else { "MISS" }
         )?;
-        order_json
-            .push(json!({"intruder": label, "coarse_error": e0, "fine_error": e1, "order": order}));
+        order_json.push(OrderRow {
+            intruder: label,
+            coarse_error: e0,
+            fine_error: e1,
+            order,
+        });
     }
     let written = plots(out, &normal_samples, k)?;
-    let json = json!({
-        "passed": passed,
-        "pressure_gradient": k,
-        "validation_edge_fraction": sandsim_exact::validation::VALIDATION_EDGE_FRACTION,
-        "default_edge_fraction": DEFAULT_EDGE_FRACTION,
-        "intruders": rows.iter().map(|r| json!({
-            "name": r.label, "facets": r.facets, "normal_error": r.normal,
-            "tangential_error": r.tangential, "default_resolution_error": r.default_resolution,
-        })).collect::<Vec<_>>(),
-        "airflow": airflow_json,
-        "convergence": order_json,
-    });
+    let json = serde_json::to_value(ValidateJson {
+        passed,
+        pressure_gradient: k,
+        validation_edge_fraction: sandsim_exact::validation::VALIDATION_EDGE_FRACTION,
+        default_edge_fraction: DEFAULT_EDGE_FRACTION,
+        intruders: rows,
+        airflow: airflow_json,
+        convergence: order_json,
+    })?;
     let json_path = out.join("validate.json");
     std::fs::write(&json_path, serde_json::to_string_pretty(&json)?)
         .with_context(|| format!("cannot write {}", json_path.display()))?;

@@ -9,9 +9,9 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 use sandsim_law::{evaluate, BodyState, Effect, Effects, FacetMesh, Medium, MediumParams, TriMesh};
 use sandsim_rapier::GranularForces;
-use serde_json::{json, Value};
 
 use super::measure::seconds_per_call;
+use super::schema::{BodiesAway, EffectCost, EffectsJson};
 
 /// A UV sphere of about `target` facets, radius 5 cm.
 pub(super) fn sphere(target: usize) -> Result<FacetMesh> {
@@ -20,7 +20,7 @@ pub(super) fn sphere(target: usize) -> Result<FacetMesh> {
     Ok(FacetMesh::new(TriMesh::sphere(r, e)?)?)
 }
 
-pub(super) fn effects_section(quick: bool) -> Result<Value> {
+pub(super) fn effects_section(quick: bool) -> Result<EffectsJson> {
     let budget = Duration::from_millis(if quick { 20 } else { 500 });
     let body = sphere(10_000)?;
     let state = BodyState {
@@ -55,10 +55,17 @@ pub(super) fn effects_section(quick: bool) -> Result<Value> {
             black_box(evaluate(&medium, &body, black_box(&state)));
         });
         let base = *base.get_or_insert(seconds);
-        out.push(json!({"effects": label, "seconds_per_evaluation": seconds, "relative": seconds / base}));
+        out.push(EffectCost {
+            effects: label,
+            seconds_per_evaluation: seconds,
+            relative: seconds / base,
+        });
     }
-    let away = away_section(quick)?;
-    Ok(json!({"facets": body.len(), "per_evaluation": out, "bodies_away": away}))
+    Ok(EffectsJson {
+        facets: body.len(),
+        per_evaluation: out,
+        bodies_away: away_section(quick)?,
+    })
 }
 
 /// Seconds per step of a rapier world: one sphere settling into the sand,
@@ -97,7 +104,7 @@ pub(super) fn world_step_seconds(extra: usize, tracked: bool, steps: usize) -> R
     Ok(start.elapsed().as_secs_f64() / steps as f64)
 }
 
-pub(super) fn away_section(quick: bool) -> Result<Value> {
+pub(super) fn away_section(quick: bool) -> Result<BodiesAway> {
     let (extra, steps) = if quick { (20, 50) } else { (100, 1000) };
     // Interleaved rounds, medians: the machine's noise hits all three alike.
     let mut t = [Vec::new(), Vec::new(), Vec::new()];
@@ -110,12 +117,12 @@ pub(super) fn away_section(quick: bool) -> Result<Value> {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     });
-    Ok(json!({
-        "bodies": extra,
-        "one_body_in_sand_seconds_per_step": alone,
-        "plus_bodies_untracked_seconds_per_step": untracked,
-        "plus_bodies_tracked_seconds_per_step": tracked,
-        "plugin_seconds_per_body_away_per_step": (tracked - untracked) / extra as f64,
-        "rapier_seconds_per_body_per_step": (untracked - alone) / extra as f64,
-    }))
+    Ok(BodiesAway {
+        bodies: extra,
+        one_body_in_sand_seconds_per_step: alone,
+        plus_bodies_untracked_seconds_per_step: untracked,
+        plus_bodies_tracked_seconds_per_step: tracked,
+        plugin_seconds_per_body_away_per_step: (tracked - untracked) / extra as f64,
+        rapier_seconds_per_body_per_step: (untracked - alone) / extra as f64,
+    })
 }

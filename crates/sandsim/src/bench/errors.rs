@@ -7,9 +7,9 @@ use std::time::{Duration, Instant};
 use anyhow::{anyhow, Result};
 use sandsim_exact::accuracy::{self, Case, ExactShape};
 use sandsim_law::{evaluate, FacetMesh, Medium};
-use serde_json::{json, Value};
 
 use super::measure::{log_slope, seconds_per_call};
+use super::schema::{AtEqualTime, Quadrature};
 use crate::assets::IMPACT_WORLDS;
 use crate::failure::Failure;
 
@@ -33,7 +33,7 @@ pub(super) struct ForceRow {
 /// A convergence order per case (`None`: exact, or too few points).
 pub(super) type Orders = Vec<(String, Option<f64>)>;
 
-pub(super) fn force_section(quick: bool) -> Result<(Vec<ForceRow>, Orders, Value)> {
+pub(super) fn force_section(quick: bool) -> Result<(Vec<ForceRow>, Orders, Quadrature)> {
     let medium = Medium::default();
     let budget = Duration::from_millis(if quick { 20 } else { 400 });
     let max_facets = if quick { FACETS_MAX_QUICK } else { FACETS_MAX };
@@ -98,13 +98,17 @@ pub(super) fn force_section(quick: bool) -> Result<(Vec<ForceRow>, Orders, Value
                 .abs()
                 .total_cmp(&(b.seconds / quad_seconds).ln().abs())
         })
-        .map(|r| json!({"facets": r.facets, "error": r.error, "seconds": r.seconds}));
-    let quadrature = json!({
-        "case": tilted.label,
-        "seconds_per_evaluation": quad_seconds,
-        "error": "rounding (the reference itself; checked against independent integrals in sandsim-law/tests/exact_forces.rs)",
-        "facets_at_equal_time": at_equal_time,
-    });
+        .map(|r| AtEqualTime {
+            facets: r.facets,
+            error: r.error,
+            seconds: r.seconds,
+        });
+    let quadrature = Quadrature {
+        case: tilted.label.clone(),
+        seconds_per_evaluation: quad_seconds,
+        error: "rounding (the reference itself; checked against independent integrals in sandsim-exact/tests/exact_forces.rs)",
+        facets_at_equal_time: at_equal_time,
+    };
     Ok((rows, orders, quadrature))
 }
 

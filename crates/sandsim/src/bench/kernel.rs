@@ -9,9 +9,11 @@ use anyhow::{anyhow, Context, Result};
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 use sandsim_law::{evaluate, evaluate_with, BodyState, EvalOptions, FacetMesh, Medium};
-use serde_json::{json, Value};
 
 use super::measure::seconds_per_call;
+use super::schema::{
+    KernelCase, KernelCases, KernelJson, NumpyCase, NumpyJson, NumpyOutput, Throughput,
+};
 
 /// The NumPy reference of the law (exact clipping, vectorised over facets):
 /// `crates/sandsim/src/bench/numpy_law.py`, written beside the case it reads.
@@ -20,7 +22,7 @@ const NUMPY_SCRIPT: &str = include_str!("numpy_law.py");
 use super::cost::sphere;
 
 pub(super) struct KernelFigures {
-    pub(super) json: Value,
+    pub(super) json: KernelJson,
     pub(super) text: String,
 }
 
@@ -52,7 +54,7 @@ pub(super) fn kernel_section(
         "kernel, {n}-facet sphere, one core (facets per second = {n} / time per evaluation):
 "
     );
-    let mut cases = serde_json::Map::new();
+    let mut cases = Vec::with_capacity(3);
     let mut t_half = f64::NAN;
     for (name, state) in [
         ("half_submerged", &half),
@@ -83,16 +85,16 @@ pub(super) fn kernel_section(
             t_lanes * 1e6,
             n as f64 / t_lanes
         );
-        cases.insert(
-            name.to_string(),
-            json!({
-                "seconds_per_evaluation": t_kernel,
-                "facets_per_second": n as f64 / t_kernel,
-                "grouped_facets": stats.grouped_facets,
-                "clipped_facets": stats.clipped_facets,
-                "lane_loop_alone": {"seconds_per_evaluation": t_lanes, "facets_per_second": n as f64 / t_lanes},
-            }),
-        );
+        cases.push(KernelCase {
+            seconds_per_evaluation: t_kernel,
+            facets_per_second: n as f64 / t_kernel,
+            grouped_facets: stats.grouped_facets,
+            clipped_facets: stats.clipped_facets,
+            lane_loop_alone: Throughput {
+                seconds_per_evaluation: t_lanes,
+                facets_per_second: n as f64 / t_lanes,
+            },
+        });
     }
     let numpy = numpy_reference(&medium, &body, &half, python, out, quick);
     let numpy_json = match &numpy {
@@ -108,25 +110,38 @@ pub(super) fn kernel_section(
                 np.seconds * 1e6,
                 np.seconds / t_half
             );
-            json!({"numpy": np.version, "seconds_per_evaluation": np.seconds,
-                   "ratio": np.seconds / t_half, "agreement": agree})
+            NumpyJson::Ran {
+                numpy: np.version.clone(),
+                seconds_per_evaluation: np.seconds,
+                ratio: np.seconds / t_half,
+                agreement: agree,
+            }
         }
         Err(e) => {
             text += &format!("  NumPy reference not run: {e:#}\n");
-            json!({"error": format!("{e:#}")})
+            NumpyJson::Failed {
+                error: format!("{e:#}"),
+            }
         }
     };
     let parallel = parallel_speedup(&medium, quick)?;
     if let Some(p) = &parallel {
         text += &format!("  {p}\n");
     }
+    let [half_submerged, buried, tilted_spinning]: [KernelCase; 3] = cases
+        .try_into()
+        .map_err(|_| anyhow!("three kernel cases"))?;
     Ok(KernelFigures {
-        json: json!({
-            "facets": n,
-            "cases": cases,
-            "numpy_reference": numpy_json,
-            "parallel": parallel,
-        }),
+        json: KernelJson {
+            facets: n,
+            cases: KernelCases {
+                half_submerged,
+                buried,
+                tilted_spinning,
+            },
+            numpy_reference: numpy_json,
+            parallel,
+        },
         text,
     })
 }
@@ -212,17 +227,17 @@ pub(super) fn numpy_reference(
     std::fs::write(&mesh_path, bytes)
         .with_context(|| format!("cannot write {}", mesh_path.display()))?;
     let rotation = state.world_from_body.rotation.to_rotation_matrix();
-    let case = json!({
-        "triangles": mesh_path,
-        "rotation": rotation.matrix().transpose().as_slice(), // row-major
-        "translation": state.world_from_body.translation.vector.as_slice(),
-        "velocity": state.linear_velocity.as_slice(),
-        "surface": medium.surface(),
-        "k": medium.pressure_gradient(),
-        "seconds": if quick { 0.2 } else { 3.0 },
-    });
+    let case = NumpyCase {
+        triangles: mesh_path.clone(),
+        rotation: rotation.matrix().transpose().as_slice().to_vec(), // row-major
+        translation: state.world_from_body.translation.vector.as_slice().to_vec(),
+        velocity: state.linear_velocity.as_slice().to_vec(),
+        surface: medium.surface(),
+        k: medium.pressure_gradient(),
+        seconds: if quick { 0.2 } else { 3.0 },
+    };
     let case_path = out.join("numpy_case.json");
-    std::fs::write(&case_path, case.to_string())?;
+    std::fs::write(&case_path, serde_json::to_string(&case)?)?;
     let python = python.map_or_else(|| PathBuf::from("python3"), Path::to_path_buf);
     let output = std::process::Command::new(&python)
         .arg(&script)
@@ -241,22 +256,12 @@ pub(super) fn numpy_reference(
             err.lines().last().unwrap_or("")
         ));
     }
-    let v: Value = serde_json::from_slice(&output.stdout).context("NumPy reference output")?;
-    let vec3 = |key: &str| -> Result<Vector3<f64>> {
-        let a = v[key]
-            .as_array()
-            .filter(|a| a.len() == 3)
-            .ok_or_else(|| anyhow!("NumPy reference: no {key}"))?;
-        Ok(Vector3::from_iterator(
-            a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)),
-        ))
-    };
+    let v: NumpyOutput =
+        serde_json::from_slice(&output.stdout).context("NumPy reference output")?;
     Ok(NumpyResult {
-        force: vec3("force")?,
-        torque: vec3("torque")?,
-        seconds: v["seconds_per_evaluation"]
-            .as_f64()
-            .ok_or_else(|| anyhow!("NumPy reference: no time"))?,
-        version: v["numpy"].as_str().unwrap_or("?").to_string(),
+        force: Vector3::from(v.force),
+        torque: Vector3::from(v.torque),
+        seconds: v.seconds_per_evaluation,
+        version: v.numpy.unwrap_or_else(|| "?".into()),
     })
 }

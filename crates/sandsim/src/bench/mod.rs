@@ -27,7 +27,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use crate::failure::Failure;
 use crate::plot::{loglog_plot, Series};
@@ -36,11 +36,13 @@ mod cost;
 mod errors;
 mod kernel;
 mod measure;
+mod schema;
 
 use cost::effects_section;
 use errors::{dynamics_section, force_section, ROUNDING};
 pub use errors::{FACETS_MAX, FACETS_MAX_QUICK};
 use kernel::kernel_section;
+use schema::{BenchJson, DropJson, ForceJson, OrderJson};
 
 /// Markers of the section `--readme` replaces.
 pub const README_BEGIN: &str = "<!-- sandsim bench: begin -->";
@@ -134,14 +136,10 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     let q = &quadrature;
     let quad_line = format!(
         "true-surface quadrature, {}: {:.2} us per evaluation, exact to rounding; facets at about that time: {}",
-        q["case"].as_str().unwrap_or(""),
-        q["seconds_per_evaluation"].as_f64().unwrap_or(f64::NAN) * 1e6,
-        match q["facets_at_equal_time"].as_object() {
-            Some(f) => format!(
-                "{} facets, error {}",
-                f["facets"],
-                sci(f["error"].as_f64().unwrap_or(f64::NAN))
-            ),
+        q.case,
+        q.seconds_per_evaluation * 1e6,
+        match &q.facets_at_equal_time {
+            Some(f) => format!("{} facets, error {}", f.facets, sci(f.error)),
             None => "none".into(),
         }
     );
@@ -171,32 +169,31 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
 
     text += &format!(
         "effects, {}-facet sphere turning and moving obliquely:\n",
-        effects["facets"]
+        effects.facets
     );
     md += &format!(
         "\n| effects ({}-facet sphere, turning, oblique) | time per evaluation | relative |\n|---|---:|---:|\n",
-        effects["facets"]
+        effects.facets
     );
-    for e in effects["per_evaluation"].as_array().into_iter().flatten() {
+    for e in &effects.per_evaluation {
         let line = format!(
             "{} | {:.1} us | {:.2}",
-            e["effects"].as_str().unwrap_or(""),
-            e["seconds_per_evaluation"].as_f64().unwrap_or(f64::NAN) * 1e6,
-            e["relative"].as_f64().unwrap_or(f64::NAN)
+            e.effects,
+            e.seconds_per_evaluation * 1e6,
+            e.relative
         );
         text += &format!("  {line}\n");
         md += &format!("| {line} |\n");
     }
-    let a = &effects["bodies_away"];
-    let us = |k: &str| a[k].as_f64().unwrap_or(f64::NAN) * 1e6;
+    let a = &effects.bodies_away;
     let away_line = format!(
         "bodies away from the sand: one sphere in the sand {:.1} us per step; with {} spheres falling 5 to 10 m up, untracked {:.1} us, tracked by the plugin {:.1} us: {:.3} us per tracked body away (rapier's own cost {:.3} us per body)",
-        us("one_body_in_sand_seconds_per_step"),
-        a["bodies"],
-        us("plus_bodies_untracked_seconds_per_step"),
-        us("plus_bodies_tracked_seconds_per_step"),
-        us("plugin_seconds_per_body_away_per_step"),
-        us("rapier_seconds_per_body_per_step"),
+        a.one_body_in_sand_seconds_per_step * 1e6,
+        a.bodies,
+        a.plus_bodies_untracked_seconds_per_step * 1e6,
+        a.plus_bodies_tracked_seconds_per_step * 1e6,
+        a.plugin_seconds_per_body_away_per_step * 1e6,
+        a.rapier_seconds_per_body_per_step * 1e6,
     );
     text += &format!("{away_line}\n");
     md += &format!("\n{away_line}.\n");
@@ -242,24 +239,47 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     )?;
     written.push(dyn_plot);
 
-    let json = json!({
-        "machine": machine,
-        "quick": quick,
-        "force": rows.iter().map(|r| json!({
-            "case": r.case, "edge_divisions": r.divisions, "edge_length": r.edge, "facets": r.facets,
-            "error": r.error, "seconds_per_evaluation": r.seconds,
-            "facets_per_second": r.facets as f64 / r.seconds,
-        })).collect::<Vec<_>>(),
-        "convergence_order": orders.iter().map(|(l, o)| json!({"case": l, "order": o})).collect::<Vec<_>>(),
-        "quadrature": quadrature,
-        "dynamics": drops.iter().map(|d| json!({
-            "world": d.world, "facet_edge_divisions": d.divisions, "timestep": d.dt,
-            "error": d.error, "wall_seconds_per_simulated_second": d.wall_per_simulated,
-        })).collect::<Vec<_>>(),
-        "dynamics_order": drop_orders.iter().map(|(l, o)| json!({"case": l, "order": o})).collect::<Vec<_>>(),
-        "effects": effects,
-        "kernel": kernel.json,
-    });
+    let order_json = |orders: &[(String, Option<f64>)]| {
+        orders
+            .iter()
+            .map(|(case, order)| OrderJson {
+                case: case.clone(),
+                order: *order,
+            })
+            .collect()
+    };
+    let json = serde_json::to_value(BenchJson {
+        machine,
+        quick,
+        force: rows
+            .iter()
+            .map(|r| ForceJson {
+                case: r.case.clone(),
+                edge_divisions: r.divisions,
+                edge_length: r.edge,
+                facets: r.facets,
+                error: r.error,
+                seconds_per_evaluation: r.seconds,
+                facets_per_second: r.facets as f64 / r.seconds,
+            })
+            .collect(),
+        convergence_order: order_json(&orders),
+        quadrature,
+        dynamics: drops
+            .iter()
+            .map(|d| DropJson {
+                world: d.world.clone(),
+                facet_edge_divisions: d.divisions,
+                timestep: d.dt,
+                error: d.error,
+                wall_seconds_per_simulated_second: d.wall_per_simulated,
+            })
+            .collect(),
+        dynamics_order: order_json(&drop_orders),
+        effects,
+        kernel: kernel.json,
+    })
+    .context("json")?;
     let json_path = out.join("bench.json");
     std::fs::write(
         &json_path,
