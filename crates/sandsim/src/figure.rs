@@ -153,9 +153,17 @@ fn family(name: &str) -> &'static str {
     }
 }
 
-/// One lowering curve: body name, worst relative error, computed and
-/// analytic (depth m, force N) points.
-type Curve = (String, f64, Vec<(f64, f64)>, Vec<(f64, f64)>);
+/// One lowering curve.
+struct Curve {
+    /// The body's name.
+    name: String,
+    /// Its largest relative error against the closed form.
+    worst: f64,
+    /// The force read back from rapier, (depth m, force N).
+    computed: Vec<(f64, f64)>,
+    /// The closed form, (depth m, force N).
+    analytic: Vec<(f64, f64)>,
+}
 
 /// Worst relative error of each body's lowering curve, with the curve's
 /// computed and analytic points scaled by `1 / (1 - U/Uc)` if `scaled`.
@@ -191,7 +199,12 @@ fn lowering_points(result: &Recording, medium: &Medium, scaled: bool) -> Vec<Cur
                     (z, intruder.force(medium.law(), k, z) / factor)
                 })
                 .collect();
-            Some((b.name.clone(), worst, computed, analytic))
+            Some(Curve {
+                name: b.name.clone(),
+                worst,
+                computed,
+                analytic,
+            })
         })
         .collect()
 }
@@ -234,10 +247,17 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
     let mut plots: std::collections::BTreeMap<&str, Vec<Series>> = Default::default();
     for (((airflow, _, _), scene), result) in worlds.iter().zip(&scenes).zip(&results) {
         let medium = scene.law_medium()?;
-        for (index, (name, worst, computed, analytic)) in
-            lowering_points(result, &medium, number == 2)
-                .into_iter()
-                .enumerate()
+        for (
+            index,
+            Curve {
+                name,
+                worst,
+                computed,
+                analytic,
+            },
+        ) in lowering_points(result, &medium, number == 2)
+            .into_iter()
+            .enumerate()
         {
             let ok = worst < LOWERING_TOLERANCE;
             passed &= ok;

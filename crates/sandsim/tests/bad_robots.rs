@@ -237,3 +237,22 @@ fn ros2_namespace_invalid() {
         "ros2.namespace",
     );
 }
+
+#[test]
+fn robot_controller_key_unknown_or_missing() {
+    // Keys of the gait type only; the joints have no default (no robot's
+    // joint names are built in).
+    rejects(
+        "robot_controller_key",
+        &robot("[robots.controller]\ntype = \"burrow\"\nram = \"slide\"\nstrok = 0.05\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].controller",
+    );
+    let line = rejects(
+        "robot_controller_missing_joints",
+        &robot("[robots.controller]\ntype = \"tripod\"\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].controller",
+    );
+    assert!(line.contains("tripod_a"), "{line}");
+}
