@@ -159,7 +159,9 @@ impl Sim {
             time,
         };
         for (i, b) in self.bodies.iter().enumerate() {
-            if !self.body_reading(i).is_finite() {
+            let (position, velocity, angular_velocity, _) = self.body_motion(i);
+            let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+            if !(finite(&position) && finite(&velocity) && finite(&angular_velocity)) {
                 return Err(non_finite(format!("body {:?}", b.name)));
             }
         }
@@ -171,15 +173,22 @@ impl Sim {
         Ok(())
     }
 
+    /// Body `i`'s pose, the velocity of its origin, its angular velocity and
+    /// its centre of mass (m, m/s, rad/s, world frame).
+    fn body_motion(&self, i: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Point3<f64>) {
+        let rb = &self.world.bodies[self.bodies[i].handle];
+        let position = vector_from_rapier(rb.translation());
+        let com = Point3::from(vector_from_rapier(rb.mass_properties().world_com));
+        let w = vector_from_rapier(rb.angvel());
+        let velocity = vector_from_rapier(rb.linvel()) + w.cross(&(Point3::from(position) - com));
+        (position, velocity, w, com)
+    }
+
     /// Body `i`'s state now.
     pub fn body_reading(&self, i: usize) -> BodyReading {
         let b = &self.bodies[i];
-        let rb = &self.world.bodies[b.handle];
-        let pose = isometry_from_rapier(rb.position());
-        let com = Point3::from(vector_from_rapier(rb.mass_properties().world_com));
-        let w = vector_from_rapier(rb.angvel());
-        let origin = Point3::from(pose.translation.vector);
-        let velocity = vector_from_rapier(rb.linvel()) + w.cross(&(origin - com));
+        let pose = isometry_from_rapier(self.world.bodies[b.handle].position());
+        let (_, velocity, w, com) = self.body_motion(i);
         let wrench = self.sand.body_wrench(b.handle);
         BodyReading {
             position: pose.translation.vector,
