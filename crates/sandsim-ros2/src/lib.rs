@@ -1,11 +1,15 @@
 //! # sandsim-ros2
 //!
-//! The ROS 2 side of sandsim. This first part holds the messages the bridge
-//! publishes and reads (DESIGN.md §4): `/clock` as [`msg::Clock`], each
+//! The ROS 2 side of sandsim: [`link::Ros2Link`], an observer of a
+//! `sandsim_scene::Sim` that publishes its state and takes joint commands
+//! (free run or lockstep), over [`bridge::Bridge`], a ROS 2 node on
+//! ros2-client (pure Rust, no ROS installation), and/or into an MCAP file
+//! ([`record`]). The messages (DESIGN.md §4): `/clock` as [`msg::Clock`], each
 //! foot's granular wrench as [`msg::WrenchStamped`], the joints as
 //! [`msg::JointState`] and the link poses as [`msg::TFMessage`], each a
 //! struct that mirrors its ROS 2 definition field for field, so that serde
-//! encodes it in the CDR layout a ROS 2 node reads off DDS.
+//! encodes it in the CDR layout a ROS 2 node reads off DDS. No socket opens
+//! until a bridge is started.
 //!
 //! ```
 //! use sandsim_ros2::msg::{Clock, RosMessage, Time, WrenchStamped};

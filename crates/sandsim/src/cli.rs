@@ -83,8 +83,9 @@ enum Command {
         /// Python with NumPy for the reference implementation (default: python3).
         #[arg(long, value_name = "PATH")]
         python: Option<PathBuf>,
-        /// Also replace the marked "Accuracy and cost" section of this README.
-        #[arg(long, value_name = "README.md")]
+        /// Also replace the section between the bench markers of this
+        /// Markdown file (docs/performance.md).
+        #[arg(long, value_name = "FILE.md")]
         readme: Option<PathBuf>,
     },
     /// The paper's fifteen intruders against the closed forms; exits 1 on any miss.

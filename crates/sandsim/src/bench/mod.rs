@@ -64,7 +64,7 @@ pub struct Report {
     pub json: Value,
     /// The text for the terminal.
     pub text: String,
-    /// The Markdown section (tables, figures) for the README.
+    /// The Markdown section (tables, figures) for docs/performance.md.
     pub markdown: String,
     /// Files written.
     pub written: Vec<PathBuf>,
@@ -287,8 +287,8 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
     )
     .with_context(|| format!("cannot write {}", json_path.display()))?;
     written.push(json_path);
-    md += "\n![force error against time per evaluation](docs/bench/pareto.svg)\n\
-           ![final-depth error against wall time](docs/bench/dynamics.svg)\n";
+    md += "\n![force error against time per evaluation](bench/pareto.svg)\n\
+           ![final-depth error against wall time](bench/dynamics.svg)\n";
     let md_path = out.join("accuracy_and_cost.md");
     std::fs::write(&md_path, &md).with_context(|| format!("cannot write {}", md_path.display()))?;
     written.push(md_path);
