@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Vector3};
 
 use crate::analytic::Intruder;
 use sandsim_law::FacetMesh;
-use sandsim_law::{evaluate, BodyState};
+use sandsim_law::{BodyState, evaluate};
 use sandsim_law::{Law, Medium};
 use sandsim_law::{MeshError, TriMesh};
 

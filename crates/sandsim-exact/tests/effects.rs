@@ -6,7 +6,7 @@ use common::*;
 use nalgebra::Vector3;
 use sandsim_exact::analytic::{self, Intruder};
 use sandsim_exact::validation::intruder_mesh;
-use sandsim_law::{evaluate, Effect, Effects, Law, Medium, MediumParams};
+use sandsim_law::{Effect, Effects, Law, Medium, MediumParams, evaluate};
 
 fn medium(effects: Effects, airflow: f64) -> Medium {
     MediumParams {

@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use sandsim_exact::accuracy::ExactShape;
 use sandsim_exact::analytic;
-use sandsim_law::{evaluate, BodyState, FacetMesh, Medium};
+use sandsim_law::{BodyState, FacetMesh, Medium, evaluate};
 
 fn state(
     shape: &ExactShape,
@@ -135,7 +135,9 @@ fn facets_converge_to_the_exact_tilted_cylinder() {
     for n in [25.0, 50.0, 100.0, 200.0, 400.0] {
         let (v, hz) = worst(&shape, r / n, &states);
         let (v_down, _) = worst(&shape, r / n, &descending);
-        eprintln!("tilted cylinder at R/{n}: vertical error {v:.3e} ({v_down:.3e} descending vertically), horizontal {hz:.3e}");
+        eprintln!(
+            "tilted cylinder at R/{n}: vertical error {v:.3e} ({v_down:.3e} descending vertically), horizontal {hz:.3e}"
+        );
         // The leading line cuts the side along a generator: the facet it
         // falls in is wholly leading or trailing, a strip up to one facet
         // (e = 2 pi R / n) wide of full pressure: first order in e,

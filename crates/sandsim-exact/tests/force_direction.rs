@@ -7,7 +7,7 @@ mod common;
 use common::*;
 use nalgebra::Vector3;
 use sandsim_exact::analytic;
-use sandsim_law::{evaluate, BodyState, FacetMesh, Medium, TriMesh};
+use sandsim_law::{BodyState, FacetMesh, Medium, TriMesh, evaluate};
 
 #[test]
 fn inclined_plate_lift_over_drag_is_tan_beta() {

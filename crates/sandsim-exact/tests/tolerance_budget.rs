@@ -2,7 +2,7 @@
 //! fifteen intruders at their validation depths and the bench's tilted
 //! cylinder and box foot pushed in obliquely, at the resolution
 //! `accuracy::resolution_for` chooses (states it never checked).
-use sandsim_exact::accuracy::{cases, errors, resolution_for, ExactShape};
+use sandsim_exact::accuracy::{ExactShape, cases, errors, resolution_for};
 use sandsim_exact::validation::{max_error, paper_intruders, sweep};
 use sandsim_law::{FacetMesh, Law, Medium};
 

@@ -55,7 +55,7 @@ impl GranularForces {
         }
         group.forced = false;
         group.last = None;
-        group.key = None;
+        group.key.invalidate();
         group.before = None;
     }
 
@@ -85,7 +85,7 @@ impl GranularForces {
             body.reset_torques(false);
         }
         group.forced = false;
-        group.key = None;
+        group.key.invalidate();
         group.before = None;
     }
 
@@ -185,7 +185,7 @@ impl GranularForces {
             force: applied.force,
             torque: applied.torque,
         };
-        if let (true, Some(applied)) = (group.key.as_ref() == Some(&scratch.key), group.last) {
+        if let (true, Some(applied)) = (group.key == scratch.key, group.last) {
             self.stats.bodies_reused += 1;
             if dynamic {
                 group.forced = set_user_wrench(body, &applied);
@@ -193,10 +193,7 @@ impl GranularForces {
             }
             return;
         }
-        match &mut group.key {
-            Some(key) => std::mem::swap(key, &mut scratch.key),
-            None => group.key = Some(std::mem::take(&mut scratch.key)),
-        }
+        std::mem::swap(&mut group.key, &mut scratch.key);
         self.stats.bodies_evaluated += 1;
         let mut eval = BodyEvaluator {
             tracked: &self.tracked,

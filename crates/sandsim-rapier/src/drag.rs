@@ -409,6 +409,8 @@ mod tests {
         // Slowing (hyperbolic profile) and speeding up (linear), against Simpson.
         for (v0, v1) in [(3.0, 1.0), (1.0, 1.5), (2.0, 2.0)] {
             let p = SpeedProfile::new(v0, v1, DT, true);
+            // The profile meets its ends: exactly at 0, to the rounding of
+            // its rate ((v0/v1 - 1)/dt, a few ulps of v1) at dt.
             assert!((p.at(0.0) - v0).abs() < 1e-15 && (p.at(DT) - v1).abs() < 1e-12);
             let (a, b) = (0.2 * DT, 0.9 * DT);
             let numeric = simpson(|t| p.at(t).powi(2), a, b, 2000);
@@ -479,8 +481,5 @@ mod tests {
         // the 0.7 dt it acts.
         eprintln!("a face entering at 0.3 dt: impulse error {error:.1e}");
         assert!(error < 1.0 / (4096.0 * 0.7), "{error}");
-        // A whole-step estimate would be wrong by far more.
-        let whole = mass * v0 * beta / (1.0 + beta);
-        assert!((whole / exact - 1.0).abs() > 0.2);
     }
 }

@@ -229,6 +229,36 @@ mod tests {
     }
 
     #[test]
+    fn a_wrench_too_strong_sideways_is_scaled_to_stop_along_its_impulse() {
+        // Sinking at 1 m/s against an upward 1 kN (too weak to hold: it could
+        // take 1 J of the 2 J) with a 10 kN sideways part: applied whole it
+        // would throw the body sideways. Scaled by lambda = -(u.J)/(J.M^-1 J),
+        // the velocity along M^-1 J ends exactly at zero.
+        let (b, dt) = (body(), 1e-3);
+        let v_free = Vector3::new(0.0, 0.0, -1.0);
+        let w = Vector3::zeros();
+        let law = Wrench {
+            force: Vector3::new(1e4, 0.0, 1e3),
+            torque: Vector3::zeros(),
+            point: Point3::origin(),
+        };
+        assert!(!b.holds(&law, &v_free, &w, dt));
+        let (lambda, applied) = b.resist(&law, &v_free, &w, dt);
+        let j = law.force * dt;
+        let expected = -v_free.dot(&j) / (j.norm_squared() / b.mass);
+        assert!(lambda > 0.0 && lambda < 0.05, "{lambda}");
+        // The same formula, rounding only.
+        assert!(
+            (lambda / expected - 1.0).abs() < 1e-14,
+            "{lambda} vs {expected}"
+        );
+        let v_after = v_free + applied.force * (dt / b.mass);
+        // Along J the velocity is zero (to rounding of the 1 m/s it started with).
+        assert!(v_after.dot(&j).abs() < 1e-15 * j.norm(), "{v_after}");
+        assert!(energy(&b, &v_after, &w) < energy(&b, &v_free, &w));
+    }
+
+    #[test]
     fn a_massless_body_or_zero_step_gets_nothing() {
         let v = Vector3::new(0.0, 0.0, -1.0);
         let massless = BodyInertia::new(0.0, Matrix3::zeros());

@@ -31,8 +31,8 @@
 //!   the step ahead; if it can stop the body within the step the medium
 //!   *holds* it exactly (a body whose load is below the yield force stays at
 //!   rest without jitter or drift), otherwise it is scaled so that it never
-//!   carries the velocity past zero. Kinetic energy never grows
-//!   (`hold`, `tests/energy.rs`).
+//!   carries the velocity past zero. The kinetic energy after a step never
+//!   exceeds that of the twist without the medium (`hold`, `tests/energy.rs`).
 //! - **Inertial drag never overshoots**: it is integrated over the step,
 //!   exactly for pure drag at any `b v dt / m`, and a face that enters the
 //!   sand mid-step is caught where it enters (`drag`, `tests/fast_impact.rs`).

@@ -12,6 +12,9 @@ use crate::predict::Before;
 /// itself): equal keys mean a bit-identical evaluation.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct ReuseKey {
+    /// Whether the key holds a state (one that was evaluated); an invalid key
+    /// keeps its buffer but equals no filled key.
+    valid: bool,
     /// Position and rotation (x, y, z, w) of the body.
     pose: [u32; 7],
     /// Velocity of the centre of mass and angular velocity.
@@ -44,6 +47,7 @@ impl ReuseKey {
         step: [f64; 5],
         before: Option<&Before>,
     ) {
+        self.valid = true;
         let bits = |x: f32| x.to_bits();
         let pose = body.position();
         let (t, r) = (pose.translation, pose.rotation);
@@ -90,5 +94,10 @@ impl ReuseKey {
                     [t.x, t.y, t.z, r.x, r.y, r.z, r.w].map(bits)
                 })
         }));
+    }
+
+    /// Makes the key match no state (the next evaluation is done in full).
+    pub fn invalidate(&mut self) {
+        self.valid = false;
     }
 }

@@ -30,9 +30,9 @@ pub(crate) struct Group {
     /// Whether `apply` left a granular force on the body in the last step (to
     /// be reset once the body leaves the sand).
     pub(crate) forced: bool,
-    /// The bits of everything the last evaluation depended on (`None` if the
-    /// last step did not evaluate the body).
-    pub(crate) key: Option<ReuseKey>,
+    /// The bits of everything the last evaluation depended on (invalid if
+    /// the last step did not evaluate the body).
+    pub(crate) key: ReuseKey,
     /// Whether the body was culled in the last step (its colliders' read-back
     /// is then already the zero wrench).
     pub(crate) culled: bool,

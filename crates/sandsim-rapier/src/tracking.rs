@@ -18,7 +18,8 @@ use crate::tracked::{Group, Tracked};
 pub struct GranularForces {
     pub(crate) medium: Medium,
     /// The medium without inertial drag, and the drag alone, when drag is on:
-    /// the drag is evaluated at the mid-step velocity (see the drag module).
+    /// the quasi-static term is evaluated at the predicted pose, the drag
+    /// integrated over the step (see the drag module).
     pub(crate) split: Option<(Medium, Medium)>,
     pub(crate) tracked: Vec<Tracked>,
     pub(crate) index: HashMap<ColliderHandle, usize>,
@@ -73,6 +74,8 @@ impl GranularForces {
     /// choice changes what is integrated.
     pub fn set_eval_options(&mut self, options: EvalOptions) {
         self.options = options;
+        // Another kernel rounds differently: no body reuses a wrench of the old one.
+        self.invalidate();
     }
 
     /// The medium.
@@ -166,7 +169,7 @@ impl GranularForces {
                     members: vec![i],
                     last: None,
                     forced: forced.contains(&t.body),
-                    key: None,
+                    key: ReuseKey::default(),
                     culled: false,
                     follow: self.following.contains(&t.body),
                     before: None,
@@ -289,7 +292,7 @@ impl GranularForces {
     /// full evaluation.
     pub fn invalidate(&mut self) {
         for g in &mut self.groups {
-            g.key = None;
+            g.key.invalidate();
         }
     }
 

@@ -1,7 +1,7 @@
 //! The DDS side: a ROS 2 node (ros2-client, pure Rust) that publishes what a
 //! simulation does and reads the joint commands sent to it.
 //!
-//! Topics (DESIGN.md §4; DDS topic names carry ROS 2's `rt/` prefix):
+//! Topics (docs/ros2.md; DDS topic names carry ROS 2's `rt/` prefix):
 //!
 //! | topic | type | what |
 //! |---|---|---|

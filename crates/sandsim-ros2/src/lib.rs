@@ -4,7 +4,7 @@
 //! `sandsim_scene::Sim` that publishes its state and takes joint commands
 //! (free run or lockstep), over [`bridge::Bridge`], a ROS 2 node on
 //! ros2-client (pure Rust, no ROS installation), and/or into an MCAP file
-//! ([`record`]). The messages (DESIGN.md §4): `/clock` as [`msg::Clock`], each
+//! ([`record`]). The messages (docs/ros2.md): `/clock` as [`msg::Clock`], each
 //! foot's granular wrench as [`msg::WrenchStamped`], the joints as
 //! [`msg::JointState`] and the link poses as [`msg::TFMessage`], each a
 //! struct that mirrors its ROS 2 definition field for field, so that serde

@@ -60,8 +60,8 @@ impl Ros2Link {
             .iter()
             .map(|r| match (&prefix, robots.len()) {
                 (Some(ns), 1) => ns.clone(),
-                (Some(ns), _) => format!("{}/{}", ns.trim_end_matches('/'), r.name),
-                (None, _) => format!("/{}", r.name),
+                (Some(ns), _) => format!("{}/{}", ns.trim_end_matches('/'), r.name()),
+                (None, _) => format!("/{}", r.name()),
             })
             .collect();
         let feet: Vec<Vec<String>> = robots
@@ -115,7 +115,7 @@ impl Ros2Link {
                     if warned.insert(name.clone()) {
                         eprintln!(
                             "sandsim: ros2: robot {:?} has no actuated joint {name:?}: its commands are ignored",
-                            robot.name
+                            robot.name()
                         );
                     }
                     continue;
@@ -133,7 +133,7 @@ impl Ros2Link {
                 {
                     eprintln!(
                         "sandsim: ros2: robot {:?}, joint {name:?}: non-finite target refused",
-                        robot.name
+                        robot.name()
                     );
                 }
             }
@@ -219,7 +219,11 @@ impl Ros2Link {
         self.publish(stamp, sim)?;
         let (Some(timeout), true) = (self.lockstep_timeout, self.bridge.is_some()) else {
             if let Some(f) = self.real_time_factor {
-                let due = Duration::from_secs_f64(time / f);
+                let due = Duration::try_from_secs_f64(time / f).map_err(|_| {
+                    ObserverError(format!(
+                        "ros2: real_time_factor {f} gives no wall time for t = {time} s"
+                    ))
+                })?;
                 let elapsed = self.started.elapsed();
                 if due > elapsed {
                     std::thread::sleep(due - elapsed);
@@ -253,7 +257,7 @@ impl Ros2Link {
                     .iter()
                     .zip(&answered)
                     .filter(|(_, a)| !**a)
-                    .map(|(r, _)| r.name.as_str())
+                    .map(|(r, _)| r.name())
                     .collect();
                 return Err(ObserverError(format!(
                     "ros2 lockstep: no joint_commands stamped t = {time} s for robot(s) {} within {timeout} s (is the controller running in this DDS domain, and does it copy the state's stamp?)",

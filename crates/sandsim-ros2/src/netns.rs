@@ -1,4 +1,4 @@
-//! Network safety for every test that opens DDS sockets (DESIGN.md §4): the
+//! Network safety for every test that opens DDS sockets (the project's network-safety rule): the
 //! test re-runs itself inside its own network namespace (`unshare -n`,
 //! loopback up with multicast routed to it), so no DDS traffic ever reaches
 //! the machine's real interfaces. Outside the namespace the test body never

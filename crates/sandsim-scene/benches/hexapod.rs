@@ -17,7 +17,7 @@
 use std::time::Instant;
 
 use sandsim_scene::model::Vec3;
-use sandsim_scene::{simulate, Scene};
+use sandsim_scene::{Scene, simulate};
 
 fn world(in_air: bool, seconds: f64, substeps: u32) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");

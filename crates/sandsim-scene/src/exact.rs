@@ -27,7 +27,7 @@ pub fn upright_intruder(shape: &Shape, world_from_body: &Isometry3<f64>) -> Opti
 }
 
 /// A body about to fall into the bed, as the exact impact solution sees it.
-pub struct Drop<'a> {
+pub struct FallingBody<'a> {
     /// Its closed form.
     pub intruder: &'a Intruder,
     /// Its facets (their lowest point sets the drop height).
@@ -50,7 +50,7 @@ pub fn exact_depth(
     medium: &Medium,
     gravity: &Vector3<f64>,
     floor: Option<f64>,
-    drop: &Drop,
+    drop: &FallingBody,
 ) -> Option<f64> {
     let vertical = gravity.xy().norm() == 0.0
         && drop.velocity.xy().norm() == 0.0

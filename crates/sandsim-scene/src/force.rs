@@ -5,14 +5,14 @@ use std::collections::HashSet;
 
 use nalgebra::{Point3, Vector3};
 use rapier3d::prelude::PhysicsWorld;
-use sandsim_law::{try_evaluate, BodyState, Effect, FacetMesh, Wrench};
-use sandsim_rapier::adapter::isometry_from_rapier;
+use sandsim_law::{BodyState, Effect, FacetMesh, Wrench, try_evaluate};
 use sandsim_rapier::GranularForces;
+use sandsim_rapier::adapter::isometry_from_rapier;
 use serde::Serialize;
 
+use crate::build::Place;
 use crate::build::body::{body_facets_of, body_mesh};
 use crate::build::robot::describe_robot;
-use crate::build::Place;
 use crate::error::SceneError;
 use crate::model::Scene;
 

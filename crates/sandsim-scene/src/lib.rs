@@ -39,18 +39,18 @@ mod sim;
 
 pub use build::body::{body_facets, exact_final_depth};
 pub use check::{
-    Shape, ANGULAR_SPEED_MAX, COORDINATE_MAX, DEFAULT_EDGE_FRACTION, LENGTH_MAX, LENGTH_MIN,
-    SPEED_MAX, STEPS_MAX, TIMESTEP_MAX, TIMESTEP_MIN,
+    ANGULAR_SPEED_MAX, COORDINATE_MAX, DEFAULT_EDGE_FRACTION, LENGTH_MAX, LENGTH_MIN, SPEED_MAX,
+    STEPS_MAX, Shape, TIMESTEP_MAX, TIMESTEP_MIN,
 };
 pub use error::{ObserverError, SceneError, SimError};
-pub use exact::{exact_depth, lowest_point, upright_intruder, Drop};
-pub use force::{initial_wrenches, BodyWrench, FootWrench, InitialWrenches, RobotWrenches};
+pub use exact::{FallingBody, exact_depth, lowest_point, upright_intruder};
+pub use force::{BodyWrench, FootWrench, InitialWrenches, RobotWrenches, initial_wrenches};
 pub use load::{load, parse};
 pub use model::Scene;
 pub use observer::Observer;
 pub use record::{
-    file_stem, BodyRun, BodySummary, FootRun, FootSample, Recorder, Recording, RobotRun,
-    RobotSample, RobotSummary, Sample, Summary, WriteError, MAX_SAMPLES, REST_SPEED,
+    BodyRun, BodySummary, FootRun, FootSample, MAX_SAMPLES, REST_SPEED, Recorder, Recording,
+    RobotRun, RobotSample, RobotSummary, Sample, Summary, WriteError, file_stem,
 };
 pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, ToleranceChoice};
 
@@ -67,5 +67,5 @@ pub fn simulate(scene: &Scene, observers: &mut [&mut dyn Observer]) -> Result<Re
         }
         sim.run(&mut all)?;
     }
-    Ok(recorder.recording(&sim))
+    Ok(recorder.finish(&sim))
 }

@@ -27,9 +27,8 @@ pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
 /// assert_eq!(scene.bodies[0].radius, Some(0.0254));
 /// ```
 pub fn parse(text: &str, path: impl AsRef<Path>) -> Result<Scene, SceneError> {
-    let mut scene = parse_unchecked(text, path.as_ref())?;
+    let scene = parse_unchecked(text, path.as_ref())?;
     scene.validate()?;
-    scene.file = path.as_ref().to_path_buf();
     Ok(scene)
 }
 

@@ -98,7 +98,7 @@ impl Controller {
                     hold(actuators, i, q0, 0.0);
                 }
             }
-            Gait::Hold => {
+            Gait::Hold {} => {
                 for (i, &q0) in self.initial.iter().enumerate() {
                     hold(actuators, i, q0, 0.0);
                 }

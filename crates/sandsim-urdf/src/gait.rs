@@ -32,8 +32,9 @@ use serde::{Deserialize, Deserializer};
     bound(deserialize = "J: Deserialize<'de>")
 )]
 pub enum Gait<J = usize> {
-    /// Every joint holds its initial position.
-    Hold,
+    /// Every joint holds its initial position. (A struct variant, so that
+    /// keys of other gaits given with `type = "hold"` are refused.)
+    Hold {},
     /// RHex tripod gait.
     Tripod {
         /// Period of one leg turn, s (default 1).
@@ -83,11 +84,11 @@ pub enum Gait<J = usize> {
         /// Of the second pair, half a period later.
         pair_b: Vec<(J, J)>,
     },
-    /// The given joints at a constant velocity (rad/s or m/s).
+    /// The given joints at a constant velocity.
     Velocity {
         /// The joints.
         joints: Vec<J>,
-        /// Their velocity.
+        /// Their velocity, rad/s (revolute, continuous) or m/s (prismatic).
         velocity: f64,
     },
     /// Burrowing cycle of a ram.
@@ -189,7 +190,7 @@ impl<J> Gait<J> {
     pub fn check(&self) -> Result<(), GaitError> {
         let period = |p: f64| within("period", p, 1e-3, 1e6);
         match self {
-            Gait::Hold => Ok(()),
+            Gait::Hold {} => Ok(()),
             Gait::Tripod {
                 period: p,
                 stance_sweep,
@@ -253,7 +254,7 @@ impl<J> Gait<J> {
                 .collect::<Result<Vec<K>, E>>()
         };
         Ok(match self {
-            Gait::Hold => Gait::Hold,
+            Gait::Hold {} => Gait::Hold {},
             Gait::Tripod {
                 period,
                 stance_sweep,

@@ -71,7 +71,7 @@ pub fn run_world(scene: &Scene, options: &RunOptions) -> Result<(), Failure> {
             .map_err(|e| sim_failure(&scene.file, e))?;
     }
     let wall_time = started.elapsed().as_secs_f64();
-    let recording = recorder.recording(&sim);
+    let recording = recorder.finish(&sim);
     let written = write_outputs(&recording, sim.medium(), options.out)?;
     let summary = options
         .json
@@ -103,7 +103,7 @@ pub fn write_outputs(
     let mut written = vec![run.write_summary(out).map_err(io)?];
     let stems = run.body_stems();
     for (i, b) in run.bodies.iter().enumerate() {
-        written.push(run.write_body_csv(out, i).map_err(io)?);
+        written.push(run.write_body_csv(out, i, &stems[i]).map_err(io)?);
         let force_path = out.join(format!("force_{}.svg", stems[i]));
         let mut series = vec![Series {
             label: format!("{}: granular force (vertical)", b.name),
@@ -144,7 +144,7 @@ pub fn write_outputs(
     }
     let robot_stems = run.robot_stems();
     for (i, r) in run.robots.iter().enumerate() {
-        written.push(run.write_robot_csv(out, i).map_err(io)?);
+        written.push(run.write_robot_csv(out, i, &robot_stems[i]).map_err(io)?);
         let plot = out.join(format!("feet_{}.svg", robot_stems[i]));
         let series: Vec<Series> = r
             .feet

@@ -41,7 +41,7 @@
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use sandsim_law::mesh::MAX_GENERATED_TRIANGLES;
-use sandsim_law::{evaluate, BodyState, FacetMesh, Medium, MeshError, TriMesh};
+use sandsim_law::{BodyState, FacetMesh, Medium, MeshError, TriMesh, evaluate};
 
 use crate::analytic::{self, Intruder};
 

@@ -182,11 +182,7 @@ pub(super) fn time_integral<W: Fn(f64, f64) -> f64>(
             integrate(
                 |x| {
                     let wv = point(x);
-                    if wv > 0.0 {
-                        1.0 / wv.sqrt()
-                    } else {
-                        0.0
-                    }
+                    if wv > 0.0 { 1.0 / wv.sqrt() } else { 0.0 }
                 },
                 0.0,
                 half,

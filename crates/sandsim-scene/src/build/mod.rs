@@ -8,8 +8,8 @@ pub(crate) mod robot;
 use std::collections::HashSet;
 
 use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, Vector};
-use sandsim_rapier::adapter::vector_to_rapier;
 use sandsim_rapier::GranularForces;
+use sandsim_rapier::adapter::vector_to_rapier;
 
 pub(crate) use place::Place;
 

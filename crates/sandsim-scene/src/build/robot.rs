@@ -11,7 +11,7 @@ use sandsim_rapier::GranularForces;
 use sandsim_urdf::actuators::Actuators;
 use sandsim_urdf::controllers::Controller;
 use sandsim_urdf::urdf_rs::{Joint, JointType};
-use sandsim_urdf::{describe, RobotDescription, UrdfError};
+use sandsim_urdf::{RobotDescription, UrdfError, describe};
 
 use super::place::Place;
 use crate::check::CheckedRobot;

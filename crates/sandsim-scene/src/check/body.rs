@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Translation3, Vector3};
 use sandsim_exact::accuracy::ExactShape;
 
 use super::rules::{
-    num, Fail, ANGULAR_SPEED_MAX, COORDINATE_MAX, LENGTH_MAX, LENGTH_MIN, SPEED_MAX,
+    ANGULAR_SPEED_MAX, COORDINATE_MAX, Fail, LENGTH_MAX, LENGTH_MIN, SPEED_MAX, num,
 };
 use crate::error::SceneError;
 use crate::model::{Body, Motion, Scene, ShapeKind};
@@ -164,7 +164,7 @@ pub(crate) fn check(
                     return Err(fail.at(
                         at("half_angle_deg"),
                         "give either radius or half_angle_deg, not both",
-                    ))
+                    ));
                 }
                 (Some(r), None) => fail.length(&at("radius"), r)?,
                 (None, Some(deg)) => {
@@ -193,7 +193,7 @@ pub(crate) fn check(
                     return Err(fail.at(
                         at("radius"),
                         "missing: a cone needs radius or half_angle_deg",
-                    ))
+                    ));
                 }
             };
             Shape::Cone { radius, height }
@@ -296,7 +296,7 @@ fn resolution(
             return Err(fail.at(
                 at("resolution"),
                 "a mesh is used as written; resolution applies to generated shapes",
-            ))
+            ));
         }
         (Shape::Mesh { .. }, None, _) => ResolutionChoice::AsWritten,
         (_, Some(r), _) => {

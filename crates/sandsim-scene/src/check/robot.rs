@@ -4,7 +4,7 @@
 use nalgebra::{Isometry3, Translation3};
 use sandsim_urdf::actuators::Gains;
 
-use super::rules::{Fail, COORDINATE_MAX};
+use super::rules::{COORDINATE_MAX, Fail};
 use crate::error::SceneError;
 use crate::model::Robot;
 

@@ -99,7 +99,7 @@ impl Default for ControllerSpec {
     fn default() -> Self {
         ControllerSpec {
             start: 0.0,
-            gait: Gait::Hold,
+            gait: Gait::Hold {},
         }
     }
 }

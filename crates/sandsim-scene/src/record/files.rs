@@ -6,21 +6,21 @@ use super::run::Recording;
 
 /// A file of a recording could not be written.
 #[derive(Debug, thiserror::Error)]
-#[error("cannot {what} {}: {source}", path.display())]
+#[error("cannot {what} {}: {reason}", path.display())]
 pub struct WriteError {
     /// `create` (a folder) or `write` (a file).
     pub what: &'static str,
     /// The path.
     pub path: PathBuf,
-    /// Why.
-    pub source: std::io::Error,
+    /// Why (in the message, not a separate cause: printed once).
+    pub reason: std::io::Error,
 }
 
 fn write(path: PathBuf, text: String) -> Result<PathBuf, WriteError> {
-    std::fs::write(&path, text).map_err(|source| WriteError {
+    std::fs::write(&path, text).map_err(|reason| WriteError {
         what: "write",
         path: path.clone(),
-        source,
+        reason,
     })?;
     Ok(path)
 }
@@ -75,7 +75,7 @@ impl Recording {
         unique_stems(self.robots.iter().map(|r| r.name.as_str()))
     }
 
-    /// Body `i`'s samples as CSV: time, position, velocity, angular velocity,
+    /// Body `i`'s samples as CSV (panics if `i` is not a body): time, position, velocity, angular velocity,
     /// depth, force, torque and the depth where the force was evaluated (SI).
     pub fn body_csv(&self, i: usize) -> String {
         let mut text = String::from(BODY_HEADER);
@@ -93,7 +93,7 @@ impl Recording {
         text
     }
 
-    /// Robot `i`'s samples as CSV: time, base position and each foot's
+    /// Robot `i`'s samples as CSV (panics if `i` is not a robot): time, base position and each foot's
     /// force and depth (SI).
     pub fn robot_csv(&self, i: usize) -> String {
         let r = &self.robots[i];
@@ -125,32 +125,28 @@ impl Recording {
 
     /// Writes `summary.json` into `out` (created if need be).
     pub fn write_summary(&self, out: &Path) -> Result<PathBuf, WriteError> {
-        std::fs::create_dir_all(out).map_err(|source| WriteError {
+        std::fs::create_dir_all(out).map_err(|reason| WriteError {
             what: "create",
             path: out.to_path_buf(),
-            source,
+            reason,
         })?;
         let json = serde_json::to_string_pretty(&self.summary()).map_err(|e| WriteError {
             what: "write",
             path: out.join("summary.json"),
-            source: e.into(),
+            reason: e.into(),
         })?;
         write(out.join("summary.json"), json + "\n")
     }
 
-    /// Writes body `i`'s CSV into `out` as `<stem>.csv`.
-    pub fn write_body_csv(&self, out: &Path, i: usize) -> Result<PathBuf, WriteError> {
-        write(
-            out.join(format!("{}.csv", self.body_stems()[i])),
-            self.body_csv(i),
-        )
+    /// Writes body `i`'s CSV into `out` as `<stem>.csv` (`stem` from
+    /// [`Recording::body_stems`]). Panics if `i` is not a body.
+    pub fn write_body_csv(&self, out: &Path, i: usize, stem: &str) -> Result<PathBuf, WriteError> {
+        write(out.join(format!("{stem}.csv")), self.body_csv(i))
     }
 
-    /// Writes robot `i`'s CSV into `out` as `robot_<stem>.csv`.
-    pub fn write_robot_csv(&self, out: &Path, i: usize) -> Result<PathBuf, WriteError> {
-        write(
-            out.join(format!("robot_{}.csv", self.robot_stems()[i])),
-            self.robot_csv(i),
-        )
+    /// Writes robot `i`'s CSV into `out` as `robot_<stem>.csv` (`stem` from
+    /// [`Recording::robot_stems`]). Panics if `i` is not a robot.
+    pub fn write_robot_csv(&self, out: &Path, i: usize, stem: &str) -> Result<PathBuf, WriteError> {
+        write(out.join(format!("robot_{stem}.csv")), self.robot_csv(i))
     }
 }

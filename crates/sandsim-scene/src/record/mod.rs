@@ -7,7 +7,7 @@ mod summary;
 
 use nalgebra::Vector3;
 
-pub use files::{file_stem, WriteError};
+pub use files::{WriteError, file_stem};
 pub use run::{BodyRun, FootRun, FootSample, Recording, RobotRun, RobotSample, Sample};
 pub use summary::{BodySummary, RobotSummary, Summary};
 
@@ -38,8 +38,9 @@ struct RobotTrack {
     started: bool,
 }
 
-/// Records a run (see the module doc): add it to [`Sim::run`]'s observers,
-/// then take the [`Recording`].
+/// Records a run: every body's and robot's samples (thinned to at most
+/// [`MAX_SAMPLES`]) and the figures of the summary from every step. Add it to
+/// [`Sim::run`]'s observers, then take the [`Recording`].
 ///
 /// ```
 /// # let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/drop.toml");
@@ -95,10 +96,10 @@ impl Recorder {
             .map(|r| RobotTrack {
                 started: false,
                 run: RobotRun {
-                    name: r.name.clone(),
-                    mass: r.mass,
-                    start_position: r.start_position,
-                    final_position: r.start_position,
+                    name: r.name().to_string(),
+                    mass: r.mass(),
+                    start_position: r.start_position(),
+                    final_position: r.start_position(),
                     distance: 0.0,
                     mean_speed: 0.0,
                     work: 0.0,
@@ -114,7 +115,7 @@ impl Recorder {
                         })
                         .collect(),
                     samples: Vec::new(),
-                    start: r.start,
+                    start: r.start(),
                 },
             })
             .collect();
@@ -153,12 +154,11 @@ impl Recorder {
             track.run.start_position = base;
             track.run.work = 0.0;
         } else if t > 0.0 && track.started {
-            let efforts = sim.joint_efforts(r);
-            let states = sim.joint_states(r);
-            let power: f64 = efforts
+            let power: f64 = sim
+                .joint_efforts(r)
                 .iter()
-                .zip(&states)
-                .map(|(e, s)| (e * s.velocity).abs())
+                .enumerate()
+                .map(|(i, e)| (e * sim.joint_state(r, i).velocity).abs())
                 .sum();
             track.run.work += power * dt;
         }
@@ -182,17 +182,41 @@ impl Recorder {
     }
 
     /// The run so far (every figure from every step; the samples thinned to
-    /// at most [`MAX_SAMPLES`]).
+    /// at most [`MAX_SAMPLES`]), leaving the recorder as it is.
     pub fn recording(&self, sim: &Sim) -> Recording {
+        Recorder {
+            bodies: self
+                .bodies
+                .iter()
+                .map(|t| BodyTrack {
+                    run: t.run.clone(),
+                    ..*t
+                })
+                .collect(),
+            robots: self
+                .robots
+                .iter()
+                .map(|t| RobotTrack {
+                    run: t.run.clone(),
+                    ..*t
+                })
+                .collect(),
+            stride: self.stride,
+        }
+        .finish(sim)
+    }
+
+    /// The run, taking the recorder's samples (no copy).
+    pub fn finish(self, sim: &Sim) -> Recording {
         let steps = sim.steps_taken();
         let dt = sim.timestep();
         let duration = steps as f64 * dt;
         let g = sim.gravity().norm();
         let bodies = self
             .bodies
-            .iter()
+            .into_iter()
             .map(|t| {
-                let mut run = t.run.clone();
+                let mut run = t.run;
                 if let Some(last) = run.samples.last() {
                     run.final_position = last.position;
                     run.final_velocity = last.velocity;
@@ -204,9 +228,9 @@ impl Recorder {
             .collect();
         let robots = self
             .robots
-            .iter()
+            .into_iter()
             .map(|t| {
-                let mut r = t.run.clone();
+                let mut r = t.run;
                 let d = r.final_position - r.start_position;
                 r.distance = (d.x * d.x + d.y * d.y).sqrt();
                 let moving = (duration - r.start).max(0.0);

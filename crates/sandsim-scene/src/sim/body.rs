@@ -52,15 +52,6 @@ pub struct BodyReading {
     pub center_of_mass: Point3<f64>,
 }
 
-impl BodyReading {
-    /// Whether position and twist are all finite.
-    pub fn is_finite(&self) -> bool {
-        self.position.iter().all(|x| x.is_finite())
-            && self.velocity.iter().all(|x| x.is_finite())
-            && self.angular_velocity.iter().all(|x| x.is_finite())
-    }
-}
-
 /// A resolution chosen for a force tolerance by
 /// [`sandsim_exact::accuracy::resolution_for`]: the coarsest facet edge of
 /// its ladder whose largest relative force error over its check states

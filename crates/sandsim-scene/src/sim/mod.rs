@@ -246,10 +246,14 @@ impl Sim {
     /// Position and velocity of each of robot `r`'s actuated joints (rad or
     /// m, rad/s or m/s), in [`SimRobot::joint_names`] order.
     pub fn joint_states(&self, r: usize) -> Vec<JointState> {
-        let a = &self.robots[r].actuators;
-        (0..a.drives.len())
-            .map(|i| a.state(&self.world, i))
+        (0..self.robots[r].actuators.drives.len())
+            .map(|i| self.joint_state(r, i))
             .collect()
+    }
+
+    /// Position and velocity of robot `r`'s actuated joint `i`.
+    pub fn joint_state(&self, r: usize, i: usize) -> JointState {
+        self.robots[r].actuators.state(&self.world, i)
     }
 
     /// The effort each of robot `r`'s actuated joints exerted over the last

@@ -22,14 +22,10 @@ pub struct SimFoot {
 
 /// A robot in the simulation.
 pub struct SimRobot {
-    /// Its name.
-    pub name: String,
-    /// Total mass from the URDF's inertials, kg.
-    pub mass: f64,
-    /// When its controller leaves the initial pose, s.
-    pub start: f64,
-    /// Where its root link starts, m, world frame.
-    pub start_position: Vector3<f64>,
+    pub(crate) name: String,
+    pub(crate) mass: f64,
+    pub(crate) start: f64,
+    pub(crate) start_position: Vector3<f64>,
     /// Every link's name and body.
     pub(crate) links: Vec<(String, RigidBodyHandle)>,
     /// Commands from outside (e.g. ROS 2), by drive: they override the controller.
@@ -42,6 +38,26 @@ pub struct SimRobot {
 }
 
 impl SimRobot {
+    /// Its name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Total mass from the URDF's inertials, kg.
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// When its controller leaves the initial pose, s.
+    pub fn start(&self) -> f64 {
+        self.start
+    }
+
+    /// Where its root link's origin starts, m, world frame.
+    pub fn start_position(&self) -> Vector3<f64> {
+        self.start_position
+    }
+
     /// Its feet, in order.
     pub fn feet(&self) -> &[SimFoot] {
         &self.feet

@@ -3,17 +3,9 @@
 //! obeying the energy balance.
 
 use sandsim_exact::impact::*;
+
+use super::*;
 use std::f64::consts::PI;
-
-const G: f64 = 9.81;
-
-/// Per-step relative tolerance of the reference ODE integration. Dormand-Prince 5(4) at
-/// this tolerance has a global error below ~2e-12 on these problems (~4e-14 against the
-/// exact harmonic solution below; up to ~2e-12 for the sphere, whose F''' jumps at
-/// z = R), more than two orders below the 1e-9 acceptance threshold. No corner of the
-/// grids is ill-posed for it: even b = 10 kg/m, m = 0.01 kg, v0 = 100 m/s (deceleration
-/// time m/(b v0) = 1e-5 s against a stop time of ~0.1 s) is resolved by the step control.
-const ODE_RTOL: f64 = 1e-13;
 
 /// The paper's glass beads: K = alpha mu rho g (1 - U/Uc) with alpha = 35, mu = 0.40,
 /// rho = 1480 kg/m^3 [N/m^3].
@@ -21,14 +13,6 @@ const K_PAPER: f64 = 35.0 * 0.40 * 1480.0 * 9.81;
 const R_PAPER: f64 = 0.0127;
 const RHO: f64 = 1480.0;
 const C_DRAG: f64 = 2.0;
-
-fn rel(a: f64, b: f64) -> f64 {
-    ((a - b) / b).abs()
-}
-
-fn linear_ode(m: f64, k: f64, b: f64, v0: f64) -> ImpactOutcome {
-    integrate_drop_ode(m, G, |z| k * z, |_| b, v0, ODE_RTOL).expect("ODE reference failed")
-}
 
 // ------------------------------------------------------------------------------------
 // Sphere

@@ -3,9 +3,7 @@
 //! status 2, and writes nothing.
 use std::process::Command;
 
-use rejects::*;
-
-mod rejects;
+use super::*;
 
 #[test]
 fn malformed_toml() {

@@ -6,9 +6,8 @@ use std::f64::consts::{PI, TAU};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use sandsim_law::mesh::{MeshError, TriMesh, MAX_GENERATED_TRIANGLES};
 
-mod common;
-use common::meshes::*;
-use common::rel;
+use super::common::meshes::*;
+use super::common::rel;
 
 fn all_primitives() -> Vec<(&'static str, TriMesh)> {
     vec![

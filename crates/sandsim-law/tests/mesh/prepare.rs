@@ -7,9 +7,8 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use sandsim_law::mesh::{MeshError, TriMesh};
 
-mod common;
-use common::meshes::*;
-use common::rel;
+use super::common::meshes::*;
+use super::common::rel;
 
 #[test]
 fn prepare_rejects_invalid_meshes() {

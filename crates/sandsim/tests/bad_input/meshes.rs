@@ -2,9 +2,7 @@
 //! naming the scene, the body's field and the mesh file, exit status 2.
 use std::process::Command;
 
-use rejects::*;
-
-mod rejects;
+use super::*;
 
 fn mesh_scene(file: &str) -> String {
     format!("[[bodies]]\nname = \"foot\"\nshape = \"mesh\"\nmesh = \"{file}\"\nvelocity = [0.0, 0.0, -0.1]\n")

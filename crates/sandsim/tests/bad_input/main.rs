@@ -1,10 +1,14 @@
-//! The error contract of bad input, checked through `sandsim force`: exit
-//! status 2, nothing on stdout, one line on stderr naming the file and the
-//! field, no file written.
-#![allow(dead_code)]
+//! Bad input never panics: each malformed scene, mesh or robot gives one line
+//! on stderr naming the file and the field, exit status 2, and writes nothing
+//! (checked through `sandsim force`; the scenes, meshes and robots one module
+//! each).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+mod meshes;
+mod robots;
+mod scenes;
 
 /// A fresh folder for one test, under cargo's per-target temporary directory.
 pub fn workdir(name: &str) -> PathBuf {

@@ -4,9 +4,8 @@
 use nalgebra::Vector3;
 use sandsim_law::mesh::{LoadInfo, MeshError, MeshFormat, TriMesh};
 
-mod common;
-use common::meshes::*;
-use common::rel;
+use super::common::meshes::*;
+use super::common::rel;
 // ---------------------------------------------------------------- STL
 
 #[test]

@@ -1,9 +1,7 @@
 //! A bad robot (URDF missing or malformed, its meshes, patterns, joints,
 //! gains) or `[ros2]` table gives one line naming the file and the field,
 //! exit status 2.
-use rejects::*;
-
-mod rejects;
+use super::*;
 
 /// A one-link-foot robot: a base on a prismatic joint to a foot whose
 /// collision geometry is `foot_geometry`.
@@ -255,4 +253,12 @@ fn robot_controller_key_unknown_or_missing() {
         "robots[0].controller",
     );
     assert!(line.contains("tripod_a"), "{line}");
+    // `hold` takes no key of its own either.
+    let line = rejects(
+        "robot_controller_hold_key",
+        &robot("[robots.controller]\ntype = \"hold\"\nperiod = 1.0\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].controller",
+    );
+    assert!(line.contains("period"), "{line}");
 }

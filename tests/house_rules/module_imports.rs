@@ -1,6 +1,6 @@
 //! No two modules of a crate import each other: every `crate::`, `super::`,
-//! `self::` or child-module path a file's code names (re-exports and test
-//! modules aside) points one way only.
+//! `self::` or child-module path a file's code names, in `use` trees too
+//! (re-exports and test modules aside), points one way only.
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
@@ -44,6 +44,79 @@ fn target(
         .find(|p| modules.contains_key(p))
 }
 
+/// The paths a `use` tree names, braces expanded: `a::{b, c::{d, e}}` gives
+/// `a::b`, `a::c::d`, `a::c::e`.
+fn expand(tree: &str) -> Vec<String> {
+    let tree = tree.trim();
+    let Some(open) = tree.find('{') else {
+        let path = tree.split(" as ").next().unwrap_or(tree).trim();
+        return vec![path.trim_end_matches("::*").to_string()];
+    };
+    let prefix = &tree[..open];
+    let inner = &tree[open + 1..tree.rfind('}').unwrap_or(tree.len())];
+    // Split the inner list at top-level commas.
+    let (mut parts, mut depth, mut start) = (Vec::new(), 0, 0);
+    for (i, c) in inner.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                parts.push(&inner[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    parts.push(&inner[start..]);
+    parts
+        .into_iter()
+        .filter(|p| !p.trim().is_empty())
+        .flat_map(|p| match p.trim() {
+            "self" => vec![prefix.trim_end_matches("::").to_string()],
+            p => expand(p)
+                .into_iter()
+                .map(|q| format!("{prefix}{q}"))
+                .collect(),
+        })
+        .collect()
+}
+
+/// The code of a file as statements: a `use` (possibly over several lines)
+/// whole, its braces expanded into one path per line; a re-export (`pub use`,
+/// `pub(crate) use`) dropped; other lines as they are.
+fn statements(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    // The `use` statement being read, and whether it is a re-export.
+    let mut pending: Option<(String, bool)> = None;
+    for line in text.lines() {
+        let code = line.trim_start();
+        if let Some((stmt, _)) = &mut pending {
+            stmt.push_str(code);
+        } else if let Some(rest) = code.strip_prefix("use ") {
+            pending = Some((rest.to_string(), false));
+        } else if let Some(rest) = ["pub use ", "pub(crate) use "]
+            .iter()
+            .find_map(|p| code.strip_prefix(p))
+        {
+            pending = Some((rest.to_string(), true));
+        } else {
+            out.push(line.to_string());
+            continue;
+        }
+        if pending
+            .as_ref()
+            .is_some_and(|(s, _)| s.trim_end().ends_with(';'))
+        {
+            let (stmt, re_export) = pending.take().unwrap_or_default();
+            if !re_export {
+                let tree = stmt.trim_end().trim_end_matches(';');
+                out.extend(expand(tree).into_iter().map(|p| format!("use {p}::_;")));
+            }
+        }
+    }
+    out
+}
+
 /// The modules each module's code names.
 fn imports(src: &Path) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
     let modules = modules(src);
@@ -57,15 +130,13 @@ fn imports(src: &Path) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
             .map(|k| k.last().unwrap().as_str())
             .collect();
         let mut named = BTreeSet::new();
-        for line in text.lines() {
+        for line in statements(&text) {
+            let line = line.as_str();
             let code = line.trim_start();
             if code.starts_with("#[cfg(test)]") {
                 break; // the file's test module comes last
             }
-            if code.starts_with("//")
-                || code.starts_with("pub use")
-                || code.starts_with("pub(crate) use")
-            {
+            if code.starts_with("//") {
                 continue;
             }
             for c in path_re.captures_iter(line) {
@@ -130,7 +201,10 @@ fn the_check_sees_a_cycle_through_use_and_through_a_child_path() {
     let _ = std::fs::remove_dir_all(&src);
     std::fs::create_dir_all(src.join("c")).unwrap();
     let files = [
-        ("lib.rs", "mod a;\nmod b;\nmod c;\npub use a::A;\n"),
+        (
+            "lib.rs",
+            "mod a;\nmod b;\nmod c;\nmod e;\nmod f;\npub use a::A;\n",
+        ),
         ("a.rs", "use crate::b::B;\npub struct A;\n"),
         (
             "b.rs",
@@ -138,6 +212,11 @@ fn the_check_sees_a_cycle_through_use_and_through_a_child_path() {
         ),
         ("c/mod.rs", "mod d;\nfn g() { d::h() }\n"),
         ("c/d.rs", "use super::*;\npub fn h() {}\n"),
+        (
+            "e.rs",
+            "use crate::{\n    a::A,\n    f::{self, F},\n};\npub struct E;\n",
+        ),
+        ("f.rs", "use crate::e::E;\npub struct F;\n"),
     ];
     for (name, text) in files {
         std::fs::write(src.join(name), text).unwrap();
