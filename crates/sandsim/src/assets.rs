@@ -65,9 +65,30 @@ pub struct DefaultWorld {
 }
 
 impl DefaultWorld {
-    /// Writes the default world under the system's temporary folder.
+    /// Writes the default world into a new folder under the system's
+    /// temporary folder (one it creates itself: never one that exists).
     pub fn write() -> Result<DefaultWorld> {
-        let root = std::env::temp_dir().join(format!("sandsim-default-{}", std::process::id()));
+        let temp = std::env::temp_dir();
+        let mut root = None;
+        for k in 0..100 {
+            let candidate = temp.join(format!("sandsim-default-{}-{k}", std::process::id()));
+            match std::fs::create_dir(&candidate) {
+                Ok(()) => {
+                    root = Some(candidate);
+                    break;
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => {
+                    return Err(e).with_context(|| format!("cannot create {}", candidate.display()))
+                }
+            }
+        }
+        let root = root.with_context(|| {
+            format!(
+                "cannot create a folder for the default world in {}",
+                temp.display()
+            )
+        })?;
         let files: [(&str, &[u8]); 3] = [
             ("worlds/hexapod.toml", HEXAPOD_WORLD.as_bytes()),
             ("robots/hexapod/hexapod.urdf", HEXAPOD_URDF.as_bytes()),

@@ -23,7 +23,9 @@ use crate::model::Scene;
 /// A scene's world, stepped in rapier3d with the granular forces of
 /// [`sandsim_rapier`]. Build one with [`Sim::build`]; step it with
 /// [`Sim::step`] or run it to the scene's duration with observers with
-/// [`Sim::run`](crate::Sim::run).
+/// [`Sim::run`](crate::Sim::run). Bodies and robots are numbered in scene
+/// order; the accessors that take such a number panic on one out of range,
+/// as slices do.
 pub struct Sim {
     file: PathBuf,
     world: PhysicsWorld,

@@ -84,6 +84,12 @@ impl SimRobot {
         self.actuators.index(name)
     }
 
+    /// What joint `joint` (an index in [`SimRobot::joint_names`]) was last
+    /// commanded (by the controller, or an override), `None` for no such joint.
+    pub fn joint_command(&self, joint: usize) -> Option<Command> {
+        self.actuators.drives.get(joint).map(|d| d.command)
+    }
+
     /// Drives joint `joint` (an index in [`SimRobot::joint_names`]) with
     /// `command` from the next step on, instead of the built-in controller
     /// (for good). Returns `false` for an unknown index or a non-finite command.
