@@ -28,6 +28,7 @@
 
 mod build;
 mod check;
+pub mod convergence;
 mod error;
 mod exact;
 mod force;
@@ -42,6 +43,7 @@ pub use check::{
     ANGULAR_SPEED_MAX, COORDINATE_MAX, DEFAULT_EDGE_FRACTION, LENGTH_MAX, LENGTH_MIN, SPEED_MAX,
     STEPS_MAX, Shape, TIMESTEP_MAX, TIMESTEP_MIN,
 };
+pub use convergence::Gauge;
 pub use error::{ObserverError, SceneError, SimError};
 pub use exact::{FallingBody, exact_depth, lowest_point, upright_intruder};
 pub use force::{BodyWrench, FootWrench, InitialWrenches, RobotWrenches, initial_wrenches};

@@ -240,6 +240,17 @@ impl<J> Gait<J> {
         }
     }
 
+    /// The gait's period, s: a leg turn, a stride or a burrowing cycle
+    /// (`None` for `hold` and `velocity`, which do not repeat).
+    pub fn period(&self) -> Option<f64> {
+        match self {
+            Gait::Tripod { period, .. }
+            | Gait::Trot { period, .. }
+            | Gait::Burrow { period, .. } => Some(*period),
+            Gait::Hold {} | Gait::Velocity { .. } => None,
+        }
+    }
+
     /// The same gait with every joint turned by `f`, which is given the
     /// joint's scene key (e.g. `tripod_a[2]`, `pair_b[0][1]`, `ram`) and the
     /// joint; the first error stops it.

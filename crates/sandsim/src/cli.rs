@@ -11,7 +11,7 @@ use crate::assets::DefaultWorld;
 use crate::failure::Failure;
 use crate::report::print_report;
 use crate::run::{run_world, RunOptions};
-use crate::{bench, figure, text, validate};
+use crate::{bench, converge, figure, text, validate};
 
 /// Granular ground for robot simulation: the resistive force of Brzinski,
 /// Mayor & Durian (PRL 2013) on triangulated bodies. SI units, z up.
@@ -88,6 +88,25 @@ enum Command {
         #[arg(long, value_name = "FILE.md")]
         readme: Option<PathBuf>,
     },
+    /// A world at a ladder of time steps: each figure of its robots (distance,
+    /// work, sinkage, per foot the peak, mean and jitter of the vertical force
+    /// and the impulse of each period; a burrower's depth after each cycle)
+    /// and bodies (final and largest depth), its error against the finest
+    /// step and the observed order; a table, convergence.json,
+    /// convergence.md and convergence.svg.
+    Converge {
+        /// Scene file (TOML).
+        world: PathBuf,
+        /// Time steps, ms, comma-separated (best halving, coarse to fine).
+        #[arg(long, value_delimiter = ',', default_value = crate::converge::DEFAULT_LADDER_MS)]
+        ladder: Vec<f64>,
+        /// Folder for the files (default: out/converge/<world file stem>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print the JSON instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
     /// The paper's fifteen intruders against the closed forms; exits 1 on any miss.
     Validate {
         /// Folder for the plots and validate.json.
@@ -103,6 +122,23 @@ enum Command {
 pub fn run(cli: Cli) -> Result<bool, Failure> {
     match cli.command {
         Some(Command::Force { world, json }) => force(&world, json).map(|()| true),
+        Some(Command::Converge {
+            world,
+            ladder,
+            out,
+            json,
+        }) => {
+            let scene = sandsim_scene::load(&world)?;
+            let out = out.unwrap_or_else(|| PathBuf::from("out/converge").join(stem(&world)));
+            let report = converge::run(&scene, &world.display().to_string(), &ladder, &out)?;
+            print_report(
+                json.then_some(&report.json),
+                &report.text,
+                &format!("written to {}/", out.display()),
+                &report.written,
+            )?;
+            Ok(true)
+        }
         Some(Command::Validate { out, json }) => {
             let report = validate::run(&out)?;
             print_report(
@@ -206,11 +242,15 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
 
 /// `out/<stem of the world file>`.
 fn default_out(world: &Path) -> PathBuf {
-    let stem = world
+    PathBuf::from("out").join(stem(world))
+}
+
+/// The world file's stem (`run` if it has none).
+fn stem(world: &Path) -> String {
+    world
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "run".into());
-    PathBuf::from("out").join(stem)
+        .unwrap_or_else(|| "run".into())
 }
 
 /// `sandsim force`: the initial wrenches as JSON or text.

@@ -58,6 +58,11 @@ impl SimRobot {
         self.start_position
     }
 
+    /// Its controller's gait (joints as indices in [`SimRobot::joint_names`]).
+    pub fn gait(&self) -> &sandsim_urdf::gait::Gait {
+        &self.controller.gait
+    }
+
     /// Its feet, in order.
     pub fn feet(&self) -> &[SimFoot] {
         &self.feet
