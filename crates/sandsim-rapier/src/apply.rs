@@ -3,13 +3,17 @@
 //! wrench (see the crate doc for the order and the guarantees).
 
 use nalgebra::Point3;
-use rapier3d::prelude::{ColliderSet, IntegrationParameters, RigidBody, RigidBodySet, Vector};
+use rapier3d::prelude::{
+    ColliderSet, IntegrationParameters, MultibodyJointSet, RigidBody, RigidBodySet, Vector,
+};
 use sandsim_law::{EvalStats, Wrench};
 
 use crate::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
+use crate::coupled::Coupling;
 use crate::cull::{above_surface, surely_above, Motion};
 use crate::drag::quasi_static_and_drag;
 use crate::evaluate::BodyEvaluator;
+use crate::handover::set_user_wrench;
 use crate::hold::BodyInertia;
 use crate::predict::{Before, Step, Twist};
 use crate::stats::PluginStats;
@@ -34,20 +38,72 @@ impl GranularForces {
         params: &IntegrationParameters,
         gravity: Vector,
     ) {
+        self.apply_inner(bodies, colliders, None, params, gravity);
+    }
+
+    /// [`apply`](Self::apply) for worlds with multibodies (robots): the
+    /// tracked links of one multibody that follow their constraints
+    /// ([`follow_constraints`](Self::follow_constraints)) are held and
+    /// clamped together, each with the mobility the multibody gives it (a
+    /// wrench on one foot moves the whole robot), instead of each with its
+    /// own mass. Their free twist is predicted with the same mobility. See
+    /// `docs/plugin.md`.
+    pub fn apply_with_multibodies(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
+        multibodies: &MultibodyJointSet,
+        params: &IntegrationParameters,
+        gravity: Vector,
+    ) {
+        self.apply_inner(bodies, colliders, Some(multibodies), params, gravity);
+    }
+
+    fn apply_inner(
+        &mut self,
+        bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
+        multibodies: Option<&MultibodyJointSet>,
+        params: &IntegrationParameters,
+        gravity: Vector,
+    ) {
         self.stats.steps += 1;
         let step = Step::new(params, gravity);
         // Grouped by body once, in `track`.
         let mut groups = std::mem::take(&mut self.groups);
         let mut scratch = std::mem::take(&mut self.scratch);
-        for group in &mut groups {
-            self.apply_body(bodies, colliders, group, &step, &mut scratch);
+        let mut couplings = match multibodies {
+            Some(m) => Coupling::find(&groups, bodies, m, &step, &self.joint_memory),
+            None => Vec::new(),
+        };
+        for (g, group) in groups.iter_mut().enumerate() {
+            let coupled = couplings
+                .iter()
+                .enumerate()
+                .find_map(|(c, coupling)| coupling.free_twist(g).map(|t| (c, t)));
+            let outcome = self.apply_body(
+                bodies,
+                colliders,
+                group,
+                &step,
+                &mut scratch,
+                coupled.map(|(_, t)| t),
+            );
+            if let (Some((c, _)), Outcome::Pending(law)) = (coupled, outcome) {
+                couplings[c].pending(g, law);
+            }
         }
+        let mut memory = Vec::with_capacity(couplings.len());
+        for coupling in &mut couplings {
+            memory.extend(self.settle(coupling, &mut groups, bodies, &step));
+        }
+        self.joint_memory = memory;
         self.groups = groups;
         self.scratch = scratch;
     }
 
     /// A step whose state or result was not finite: no granular force at all.
-    fn reject(&mut self, group: &mut Group, body: &mut RigidBody, dynamic: bool) {
+    pub(crate) fn reject(&mut self, group: &mut Group, body: &mut RigidBody, dynamic: bool) {
         self.rejected += 1;
         if dynamic {
             body.reset_forces(false);
@@ -60,8 +116,15 @@ impl GranularForces {
     }
 
     /// A body wholly above the sand this step: zero wrench, nothing evaluated;
-    /// the user forces of `body` (given if it has any) are reset.
-    fn cull(&mut self, group: &mut Group, com: Vector, body: Option<&mut RigidBody>) {
+    /// the user forces of `body` (given if it has any) are reset. A coupled
+    /// link keeps its twist `coupled` for the next step's prediction.
+    fn cull(
+        &mut self,
+        group: &mut Group,
+        com: Vector,
+        body: Option<&mut RigidBody>,
+        coupled: Option<&Twist>,
+    ) {
         self.stats.bodies_culled += 1;
         let com = Point3::from(vector_from_rapier(com));
         if !group.culled {
@@ -86,9 +149,16 @@ impl GranularForces {
         }
         group.forced = false;
         group.key.invalidate();
-        group.before = None;
+        group.before = coupled.map(|t| Before {
+            linvel: t.v,
+            angvel: t.w,
+            force: nalgebra::Vector3::zeros(),
+            torque: nalgebra::Vector3::zeros(),
+        });
     }
 
+    /// Cull, predict, reuse or evaluate, then hold or clamp and apply; a
+    /// coupled link (its free twist given) stops after the law, `Pending`.
     fn apply_body(
         &mut self,
         bodies: &mut RigidBodySet,
@@ -96,14 +166,15 @@ impl GranularForces {
         group: &mut Group,
         step: &Step,
         scratch: &mut Scratch,
-    ) {
+        coupled: Option<Twist>,
+    ) -> Outcome {
         let dt = step.dt;
         let surface = self.medium.surface();
         // Read-only first: rapier's `get_mut` marks a body as modified, which
         // costs rapier work in its step; a body above the sand is only looked at.
         let Some(body) = bodies.get(group.body) else {
             group.last = None;
-            return;
+            return Outcome::Done;
         };
         let dynamic = body.is_dynamic();
         // The drag is integrated over the whole step.
@@ -133,11 +204,12 @@ impl GranularForces {
                 } else {
                     None
                 },
+                coupled.as_ref(),
             );
-            return;
+            return Outcome::Done;
         }
         let Some(body) = bodies.get_mut(group.body) else {
-            return;
+            return Outcome::Done;
         };
         // Rapier applies gravity times the body's gravity scale.
         let g = step.gravity * body.gravity_scale() as f64;
@@ -146,7 +218,7 @@ impl GranularForces {
         let world_from_body = isometry_from_rapier(body.position());
         let com = Point3::from(vector_from_rapier(body.mass_properties().world_com));
         let following = group.before.as_ref().filter(|_| group.follow);
-        let twist = Twist::predict(body, dynamic, following, &g, dt);
+        let twist = coupled.unwrap_or_else(|| Twist::predict(body, dynamic, following, &g, dt));
         let speed = twist.v.norm().max(twist.v_free.norm());
         let culled = speed.is_finite()
             && twist.w.norm().is_finite()
@@ -165,19 +237,27 @@ impl GranularForces {
             );
         if culled {
             let com = body.mass_properties().world_com;
-            self.cull(group, com, dynamic.then_some(body));
-            return;
+            self.cull(group, com, dynamic.then_some(body), coupled.as_ref());
+            return Outcome::Done;
         }
         group.culled = false;
         // Bit-identical inputs give a bit-identical result: a body at rest in
         // the sand (rapier leaves its pose and twist unchanged) reuses the last
         // step's wrench without evaluating the law.
+        // A coupled link's law depends on its state and its free twist
+        // (which holds the other links' impulses): the key holds that.
+        let free = coupled.map(|t| Before {
+            linvel: t.v_free,
+            angvel: t.w_free,
+            force: nalgebra::Vector3::zeros(),
+            torque: nalgebra::Vector3::zeros(),
+        });
         scratch.key.fill(
             body,
             colliders,
             members.iter().map(|&i| self.tracked[i].collider),
             [dt, ahead, g.x, g.y, g.z],
-            following,
+            free.as_ref().or(following),
         );
         let before = |applied: &Wrench| Before {
             linvel: twist.v,
@@ -185,13 +265,18 @@ impl GranularForces {
             force: applied.force,
             torque: applied.torque,
         };
-        if let (true, Some(applied)) = (group.key == scratch.key, group.last) {
+        if coupled.is_some() {
+            if let (true, Some(law)) = (group.key == scratch.key, group.law) {
+                self.stats.bodies_reused += 1;
+                return Outcome::Pending(law);
+            }
+        } else if let (true, Some(applied)) = (group.key == scratch.key, group.last) {
             self.stats.bodies_reused += 1;
             if dynamic {
                 group.forced = set_user_wrench(body, &applied);
                 group.before = Some(before(&applied));
             }
-            return;
+            return Outcome::Done;
         }
         std::mem::swap(&mut group.key, &mut scratch.key);
         self.stats.bodies_evaluated += 1;
@@ -224,9 +309,19 @@ impl GranularForces {
             Some(total) if total.is_finite() => total,
             _ => {
                 self.reject(group, body, dynamic);
-                return;
+                return Outcome::Done;
             }
         };
+        if coupled.is_some() {
+            // Solved with the multibody's other links (`settle`).
+            for share in shares.iter() {
+                let t = &mut self.tracked[share.tracked];
+                t.share = Some(share.wrench);
+                t.stats = share.stats;
+            }
+            group.law = Some(total);
+            return Outcome::Pending(total);
+        }
         // The torque is about the (current) centre of mass, where rapier applies it.
         let (scale, applied) = match &inertia {
             Some(inertia) => inertia.resist(&total, &v_free, &w, dt),
@@ -247,25 +342,21 @@ impl GranularForces {
             if !(f32_force.is_finite() && f32_torque.is_finite()) {
                 // Finite in f64 but beyond f32: never hand rapier an infinity.
                 self.reject(group, body, true);
-                return;
+                return Outcome::Done;
             }
             group.forced = set_user_wrench(body, &applied);
             group.before = Some(before(&applied));
         }
         group.last = Some(applied);
+        Outcome::Done
     }
 }
 
-/// Replaces the user force and torque of `body` by `applied` (torque about
-/// the centre of mass); returns whether a non-zero wrench was set.
-fn set_user_wrench(body: &mut RigidBody, applied: &Wrench) -> bool {
-    body.reset_forces(false);
-    body.reset_torques(false);
-    if applied.force.norm() > 0.0 || applied.torque.norm() > 0.0 {
-        body.add_force(vector_to_rapier(&applied.force), true);
-        body.add_torque(vector_to_rapier(&applied.torque), true);
-        true
-    } else {
-        false
-    }
+/// What `apply_body` left to do.
+pub(crate) enum Outcome {
+    /// The body has its wrench (or none).
+    Done,
+    /// A coupled link with the law's wrench on it (about its centre of
+    /// mass), to be solved with its multibody's other links.
+    Pending(Wrench),
 }

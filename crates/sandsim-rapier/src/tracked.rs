@@ -1,7 +1,8 @@
 //! What the plugin keeps per tracked collider and per body: the facet mesh,
 //! the culling sphere, and what the last step gave each.
 
-use rapier3d::prelude::{ColliderHandle, RigidBodyHandle, Vector};
+use nalgebra::DVector;
+use rapier3d::prelude::{ColliderHandle, MultibodyIndex, RigidBodyHandle, Vector};
 use sandsim_law::{EvalStats, FacetMesh, Wrench};
 
 use crate::predict::Before;
@@ -17,6 +18,9 @@ pub(crate) struct Tracked {
     pub(crate) sphere: (Vector, f32),
     /// Applied wrench of the last step (world frame, torque about the collider origin).
     pub(crate) last: Option<Wrench>,
+    /// The law's (unscaled) share of the last evaluation, for a link coupled
+    /// through its multibody (scaled into `last` once the feet are solved).
+    pub(crate) share: Option<Wrench>,
     pub(crate) stats: EvalStats,
 }
 
@@ -42,4 +46,16 @@ pub(crate) struct Group {
     /// The twist at the last `apply` and the granular wrench applied then
     /// (about the centre of mass), for the measured constraint wrench.
     pub(crate) before: Option<Before>,
+    /// The law's wrench of the last evaluation (about the centre of mass),
+    /// for a link coupled through its multibody: reused with the key.
+    pub(crate) law: Option<Wrench>,
+}
+
+/// What a multibody did over the last step, for the next prediction.
+pub(crate) struct JointMemory {
+    pub(crate) multibody: MultibodyIndex,
+    /// Its generalised velocity at the last `apply`.
+    pub(crate) velocity: DVector<f64>,
+    /// The generalised impulse the sand delivered over the last step.
+    pub(crate) impulse: DVector<f64>,
 }

@@ -34,6 +34,8 @@ pub struct GranularForces {
     pub(crate) following: Vec<RigidBodyHandle>,
     /// How the law is computed.
     pub(crate) options: EvalOptions,
+    /// What each coupled multibody did over the last step (see `coupled`).
+    pub(crate) joint_memory: Vec<crate::tracked::JointMemory>,
 }
 
 /// Buffers reused by every step (no allocation per step once warm).
@@ -66,6 +68,7 @@ impl GranularForces {
             stats: PluginStats::default(),
             following: Vec::new(),
             options: EvalOptions::default(),
+            joint_memory: Vec::new(),
         }
     }
 
@@ -145,6 +148,7 @@ impl GranularForces {
             ),
             facets,
             last: None,
+            share: None,
             stats: EvalStats::default(),
         };
         match self.index.get(&handle) {
@@ -173,6 +177,7 @@ impl GranularForces {
                     culled: false,
                     follow: self.following.contains(&t.body),
                     before: None,
+                    law: None,
                 }),
             }
         }

@@ -143,9 +143,10 @@ impl Sim {
     /// A body or robot that reaches a non-finite state stops it with an error.
     pub fn step(&mut self) -> Result<(), SimError> {
         let started_at = self.time();
-        self.sand.apply(
+        self.sand.apply_with_multibodies(
             &mut self.world.bodies,
             &self.world.colliders,
+            &self.world.multibody_joints,
             &self.world.integration_parameters,
             self.world.gravity,
         );

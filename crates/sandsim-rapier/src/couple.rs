@@ -1,0 +1,576 @@
+//! The feet of one multibody held together: how a wrench on one tracked link
+//! moves every other (the multibody's mobility at its links), and the hold
+//! and clamp of all its links in the sand solved at once.
+//!
+//! A link of a robot is not a free body: a wrench on a foot moves the whole
+//! robot, and the other feet with it. Judged with the link's own mass, the
+//! hold stops a 0.1 kg leg while a 5 kg robot leans on it, and the force it
+//! needs arrives over tens of steps, ringing (the error of that lag is first
+//! order in `dt`). Here each link's mass is replaced by the mobility the
+//! multibody gives it, `A_ij = J_i M^-1 J_j^T` (`J_i` the link's body
+//! Jacobian, `M` the joint-space mass matrix with the joints' servos made
+//! implicit), and the links' impulses are found together by block
+//! Gauss-Seidel: each link in turn is held (its twist brought to zero given
+//! the others' impulses) if its law wrench can dissipate that twist's kinetic
+//! energy within the step, and otherwise gets its law wrench scaled so that it
+//! cannot reverse the twist, exactly the single-body rule of `hold` with the
+//! 6x6 effective inertia `A_ii^-1`. Each block step lowers the multibody's
+//! kinetic energy, so the sweep never adds energy to the free motion.
+
+use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
+use rapier3d::prelude::{MotorModel, Multibody};
+
+use crate::predict::Step;
+
+/// Block Gauss-Seidel sweeps at most; a robot's feet settle in a few tens
+/// (the sweep stops once no impulse changes by more than 1e-12 of the largest).
+const SWEEPS: usize = 100;
+
+/// The factor by which the mobility (and the joint-space inverse mass the
+/// prediction uses) is taken larger than the model gives. The hold is a
+/// feedback through the prediction: with the true mobility `r` times the
+/// model's, a held link's error obeys `z^2 - (2 - 2r) z - (r - 1) = 0` per
+/// step, which swings with a period of two steps once `r > 4/3`. The model
+/// leaves out how rapier's solver treats the servos within its substeps and
+/// that it applies a user force a substep late; taken twice as mobile, a link
+/// is stable while the truth stays within 8/3 of the model (measured: at 1,
+/// 1.5 the quadruped's shanks swing, at 2 every example robot stands still),
+/// at the price of settling at half the error per step instead of at once.
+pub(crate) const MOBILITY_SAFETY: f64 = 2.0;
+
+/// How a multibody's tracked links move under impulses on them.
+pub(crate) struct Mobility {
+    n: usize,
+    /// `A_ij`, row-major `n x n`: the change of link `i`'s twist (velocity of
+    /// its centre of mass, m/s; angular velocity, rad/s; world frame) per unit
+    /// impulse on link `j` (N s; N m s about its centre of mass).
+    blocks: Vec<Matrix6<f64>>,
+    /// In joint space: `(M + C)^-1`, the servos' implicit damping `C` (its
+    /// diagonal, kg m^2 or kg: damping times the step), and each link's body
+    /// Jacobian (6 x dofs). Empty for a mobility made of blocks (tests).
+    joints: Option<JointSpace>,
+}
+
+/// A multibody's joint-space operators over the coming step.
+pub(crate) struct JointSpace {
+    /// `(M + C)^-1`.
+    pub m_inv: DMatrix<f64>,
+    /// The diagonal of `C`.
+    pub servo: Vec<f64>,
+    /// Per tracked link, its body Jacobian.
+    pub jacobians: Vec<DMatrix<f64>>,
+}
+
+impl Mobility {
+    /// The mobility of `links` (link ids of `multibody`) over the coming
+    /// step; `None` if the multibody's mass matrix cannot be inverted (or has
+    /// kinematic links, whose rows rapier removes).
+    ///
+    /// A force-based servo with stiffness `k` and damping `c` resists a change
+    /// of its joint's velocity within the step as an implicit damper does:
+    /// over `N` substeps of `h` it adds `(N + 1)/(2N) (c + k h) dt` to the
+    /// joint's diagonal of `M` (the exact response of `N` backward-Euler
+    /// substeps to a constant force, to first order in `c dt / M`).
+    pub fn of(multibody: &Multibody, links: &[usize], step: &Step) -> Option<Mobility> {
+        let ndofs = multibody.ndofs();
+        let inverse = multibody.inv_augmented_mass().try_inverse()?;
+        if ndofs == 0 || inverse.nrows() != ndofs || inverse.ncols() != ndofs {
+            return None;
+        }
+        let mut m_inv = DMatrix::<f64>::from_fn(ndofs, ndofs, |r, c| inverse[(r, c)] as f64);
+        let substeps = (step.dt / step.substep).round().max(1.0);
+        let weight = (substeps + 1.0) / (2.0 * substeps) * step.dt;
+        let mut servo = vec![0.0; ndofs];
+        for link in multibody.links() {
+            let data = &link.joint().data;
+            let mut dof = link.assembly_id();
+            for axis in 0..6 {
+                if (data.locked_axes.bits() >> axis) & 1 == 1 {
+                    continue;
+                }
+                if (data.motor_axes.bits() >> axis) & 1 == 1 {
+                    let motor = &data.motors[axis];
+                    if motor.model == MotorModel::ForceBased && dof < ndofs {
+                        let (c, k) = (motor.damping as f64, motor.stiffness as f64);
+                        servo[dof] = weight * (c + k * step.substep).max(0.0);
+                    }
+                }
+                dof += 1;
+            }
+        }
+        if servo.iter().any(|&d| d > 0.0) {
+            let mut m = m_inv.try_inverse()?;
+            for (i, d) in servo.iter().enumerate() {
+                m[(i, i)] += d;
+            }
+            m_inv = m.try_inverse()?;
+        }
+        m_inv *= MOBILITY_SAFETY;
+        let jacobians: Vec<DMatrix<f64>> = links
+            .iter()
+            .map(|&l| {
+                let j = multibody.body_jacobian(l);
+                DMatrix::from_fn(6, ndofs, |r, c| j[(r, c)] as f64)
+            })
+            .collect();
+        let m_inv_jt: Vec<DMatrix<f64>> =
+            jacobians.iter().map(|j| &m_inv * j.transpose()).collect();
+        let n = links.len();
+        let mut blocks = Vec::with_capacity(n * n);
+        for ji in &jacobians {
+            for mj in &m_inv_jt {
+                let a = ji * mj;
+                blocks.push(Matrix6::from_fn(|r, c| a[(r, c)]));
+            }
+        }
+        blocks
+            .iter()
+            .all(|b| b.iter().all(|x| x.is_finite()))
+            .then_some(Mobility {
+                n,
+                blocks,
+                joints: Some(JointSpace {
+                    m_inv,
+                    servo,
+                    jacobians,
+                }),
+            })
+    }
+
+    /// The joint-space operators (`None` for a mobility made of blocks).
+    pub fn joints(&self) -> Option<&JointSpace> {
+        self.joints.as_ref()
+    }
+
+    /// A mobility from its blocks (row-major `n x n`), for tests.
+    #[cfg(test)]
+    pub fn from_blocks(n: usize, blocks: Vec<Matrix6<f64>>) -> Mobility {
+        assert_eq!(blocks.len(), n * n);
+        Mobility {
+            n,
+            blocks,
+            joints: None,
+        }
+    }
+
+    /// `A_ij`.
+    pub fn block(&self, i: usize, j: usize) -> &Matrix6<f64> {
+        &self.blocks[i * self.n + j]
+    }
+
+    /// The links' number.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// The change of link `i`'s twist that `impulses` (one per link) give.
+    pub fn response(&self, i: usize, impulses: &[Vector6<f64>]) -> Vector6<f64> {
+        (0..self.n).fold(Vector6::zeros(), |acc, j| {
+            acc + self.block(i, j) * impulses[j]
+        })
+    }
+}
+
+/// A twist or wrench as one 6-vector: linear part first.
+pub(crate) fn six(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+}
+
+/// Its linear and angular halves.
+pub(crate) fn halves(x: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(x[0], x[1], x[2]),
+        Vector3::new(x[3], x[4], x[5]),
+    )
+}
+
+/// A link in the sand: the law's wrench on it (force, torque about its
+/// centre of mass) and its free twist at the end of the step.
+pub(crate) struct Foot {
+    /// Index of the link in the mobility.
+    pub link: usize,
+    /// The law's wrench, N and N m.
+    pub law: Vector6<f64>,
+    /// The free twist, m/s and rad/s.
+    pub free: Vector6<f64>,
+}
+
+/// The impulses (N s, N m s about each centre of mass) the sand gives the
+/// `feet` of one multibody over a step of `dt` (s): zero for every link of
+/// the mobility not among them. Returns `None` if the solve is not finite.
+pub(crate) fn solve(mobility: &Mobility, feet: &[Foot], dt: f64) -> Option<Vec<Vector6<f64>>> {
+    let mut impulses = vec![Vector6::zeros(); mobility.len()];
+    if feet.is_empty() || dt <= 0.0 {
+        return Some(impulses);
+    }
+    let masses: Vec<Matrix6<f64>> = feet
+        .iter()
+        .map(|f| pseudo_inverse(mobility.block(f.link, f.link)))
+        .collect();
+    for _ in 0..SWEEPS {
+        let mut change: f64 = 0.0;
+        let mut largest: f64 = 0.0;
+        for (foot, mass) in feet.iter().zip(&masses) {
+            let own = impulses[foot.link];
+            // The twist this link would end the step with, given the others.
+            let u = foot.free + mobility.response(foot.link, &impulses)
+                - mobility.block(foot.link, foot.link) * own;
+            let next = resist(
+                mobility.block(foot.link, foot.link),
+                mass,
+                &foot.law,
+                &u,
+                dt,
+            );
+            change = change.max((next - own).amax());
+            largest = largest.max(next.amax());
+            impulses[foot.link] = next;
+        }
+        if !change.is_finite() {
+            return None;
+        }
+        if change <= 1e-12 * largest {
+            break;
+        }
+    }
+    // The sweep's fixed point lowers the kinetic energy of the free motion
+    // in practice; so that it does in every case, the impulses are scaled
+    // back (by the factor that minimises the energy, never above 1) if they
+    // would raise it. The change is `sum_i u_i . p_i + p . A p / 2` in the
+    // multibody's joint-space metric.
+    let gain: f64 = feet.iter().map(|f| f.free.dot(&impulses[f.link])).sum();
+    let quad: f64 = (0..mobility.len())
+        .map(|i| impulses[i].dot(&mobility.response(i, &impulses)))
+        .sum();
+    if gain + 0.5 * quad > 0.0 {
+        let scale = if gain < 0.0 && quad > 0.0 {
+            (-gain / quad).min(1.0)
+        } else {
+            0.0
+        };
+        for p in &mut impulses {
+            *p *= scale;
+        }
+    }
+    impulses
+        .iter()
+        .all(|p| p.iter().all(|x| x.is_finite()))
+        .then_some(impulses)
+}
+
+/// The change of kinetic energy that `impulses` give the free motion of
+/// `feet` (J): `sum_i u_i . p_i + p . A p / 2`.
+#[cfg(test)]
+fn energy_change(mobility: &Mobility, feet: &[Foot], impulses: &[Vector6<f64>]) -> f64 {
+    let gain: f64 = feet.iter().map(|f| f.free.dot(&impulses[f.link])).sum();
+    let quad: f64 = (0..mobility.len())
+        .map(|i| impulses[i].dot(&mobility.response(i, impulses)))
+        .sum();
+    gain + 0.5 * quad
+}
+
+/// The single-link rule of `hold` with the 6x6 mobility `a` (and its
+/// pseudo-inverse `mass`): the impulse that stops the twist `u` if the law's
+/// wrench `law` can dissipate its kinetic energy within `dt`, else the law's
+/// impulse scaled so that it cannot carry the twist past zero.
+fn resist(
+    a: &Matrix6<f64>,
+    mass: &Matrix6<f64>,
+    law: &Vector6<f64>,
+    u: &Vector6<f64>,
+    dt: f64,
+) -> Vector6<f64> {
+    // Components below f32's smallest normal number are left alone: rapier
+    // cannot apply so small a change exactly (see `hold`).
+    let u = u.map(|x| {
+        if x.abs() < f32::MIN_POSITIVE as f64 {
+            0.0
+        } else {
+            x
+        }
+    });
+    let j = law * dt;
+    let needed = u.dot(&(mass * u));
+    let available = -u.dot(&j);
+    if needed > 0.0 && available >= needed {
+        return -(mass * u);
+    }
+    let quad = j.dot(&(a * j));
+    if quad.is_nan() || quad <= 0.0 {
+        return Vector6::zeros();
+    }
+    (available / quad).clamp(0.0, 1.0) * j
+}
+
+/// The pseudo-inverse of a symmetric positive semi-definite 6x6 matrix:
+/// directions it does not move (eigenvalues below 1e-9 of the largest) get
+/// no inertia.
+fn pseudo_inverse(a: &Matrix6<f64>) -> Matrix6<f64> {
+    let sym = (a + a.transpose()) * 0.5;
+    let eigen = sym.symmetric_eigen();
+    let top = eigen.eigenvalues.amax();
+    let mut out = Matrix6::zeros();
+    if !(top > 0.0 && top.is_finite()) {
+        return out;
+    }
+    for k in 0..6 {
+        let l = eigen.eigenvalues[k];
+        if l > 1e-9 * top {
+            let v = eigen.eigenvectors.column(k);
+            out += (v * v.transpose()) / l;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two feet on one body of mass `m` (no rotation, feet at its centre of
+    /// mass): each foot's impulse moves both alike.
+    fn two_feet_on(m: f64) -> Mobility {
+        let mut a = Matrix6::zeros();
+        for k in 0..3 {
+            a[(k, k)] = 1.0 / m;
+        }
+        // Rotation a thousand times stiffer: these tests are about translation.
+        for k in 3..6 {
+            a[(k, k)] = 1e-3 / m;
+        }
+        Mobility::from_blocks(2, vec![a; 4])
+    }
+
+    #[test]
+    fn two_feet_that_can_hold_a_falling_body_stop_it_together() {
+        // 5 kg falling at 0.1 m/s; each foot's law pushes up 300 N, far more
+        // than the 500 N s/s it takes to stop the body within 1 ms (5 kg x
+        // 0.1 m/s / 1 ms = 500 N together).
+        let mobility = two_feet_on(5.0);
+        let free = Vector6::new(0.0, 0.0, -0.1, 0.0, 0.0, 0.0);
+        let law = Vector6::new(0.0, 0.0, 300.0, 0.0, 0.0, 0.0);
+        let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
+        let dt = 1e-3;
+        let p = solve(&mobility, &feet, dt).unwrap();
+        let end = free + mobility.response(0, &p);
+        // Held: the body ends the step at rest (1e-12 m/s: the sweep's
+        // stopping rule, 1e-12 of the impulses).
+        assert!(end.norm() < 1e-12, "{end}");
+        // Together they carry exactly the momentum 0.5 N s, none of it with a
+        // pull or a sideways push.
+        let total = p[0] + p[1];
+        assert!((total[2] - 0.5).abs() < 1e-12, "{total}");
+        assert!(p.iter().all(|p| p[2] >= 0.0 && p[0] == 0.0 && p[1] == 0.0));
+    }
+
+    #[test]
+    fn feet_too_weak_to_hold_give_their_whole_law_and_never_reverse_the_body() {
+        let mobility = two_feet_on(5.0);
+        let dt = 1e-3;
+        // 1 m/s down; 100 N a foot cannot stop 5 kg in 1 ms (5000 N needed).
+        let free = Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
+        let law = Vector6::new(0.0, 0.0, 100.0, 0.0, 0.0, 0.0);
+        let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
+        let p = solve(&mobility, &feet, dt).unwrap();
+        for p in &p {
+            assert_eq!(*p, law * dt);
+        }
+        // Slow enough to be stopped by one foot alone: the two share it and
+        // the body does not bounce (ends at rest, not moving up).
+        let free = Vector6::new(0.0, 0.0, -0.01, 0.0, 0.0, 0.0);
+        let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
+        let p = solve(&mobility, &feet, dt).unwrap();
+        let end = free + mobility.response(0, &p);
+        assert!(end[2].abs() < 1e-12 && end.norm() < 1e-12, "{end}");
+    }
+
+    #[test]
+    fn the_solve_never_adds_kinetic_energy() {
+        // A coupled pair with rotation, the free twists of one motion of the
+        // pair (`u_k = A_k. q` for a generalised velocity, here A itself
+        // applied to a vector), laws in every direction: the energy change of
+        // the impulses is never positive (1e-15 J: rounding of terms near 1e-3).
+        let mut a = Matrix6::identity() * 0.2;
+        a[(0, 4)] = 0.05;
+        a[(4, 0)] = 0.05;
+        let c = Matrix6::identity() * 0.15;
+        let mobility = Mobility::from_blocks(2, vec![a, c, c, a]);
+        let dt = 1e-3;
+        let mut seed = 12345u64;
+        let mut next = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for case in 0..500 {
+            let q = [0; 2].map(|_| Vector6::from_fn(|_, _| next()));
+            let free = [0, 1].map(|i| mobility.response(i, &q));
+            let scale = 10f64.powf(3.0 * next());
+            let law = [0; 2].map(|_| Vector6::from_fn(|_, _| scale * next()));
+            let feet = [
+                Foot {
+                    link: 0,
+                    law: law[0],
+                    free: free[0],
+                },
+                Foot {
+                    link: 1,
+                    law: law[1],
+                    free: free[1],
+                },
+            ];
+            let p = solve(&mobility, &feet, dt).unwrap();
+            let change = energy_change(&mobility, &feet, &p);
+            assert!(change <= 1e-15, "case {case}: energy rose by {change}");
+        }
+    }
+
+    #[test]
+    fn a_link_that_moves_one_way_only_is_held_along_it() {
+        // Mobility of rank one (a slider along z): the pseudo-inverse gives it
+        // inertia along z only, and the hold stops that motion.
+        let mut a = Matrix6::zeros();
+        a[(2, 2)] = 0.5;
+        let mass = pseudo_inverse(&a);
+        assert!((mass[(2, 2)] - 2.0).abs() < 1e-12 && mass[(0, 0)] == 0.0);
+        let mobility = Mobility::from_blocks(1, vec![a]);
+        let free = Vector6::new(0.0, 0.0, -0.01, 0.0, 0.0, 0.0);
+        let law = Vector6::new(0.0, 0.0, 100.0, 0.0, 0.0, 0.0);
+        let p = solve(&mobility, &[Foot { link: 0, law, free }], 1e-3).unwrap();
+        let end = free + mobility.response(0, &p);
+        assert!(end.norm() < 1e-15, "{end}");
+    }
+}
+
+#[cfg(test)]
+mod rapier_tests {
+    // The mobility against rapier itself: an impulse on one link of a
+    // multibody changes each link's twist by `A_ij p`.
+    use rapier3d::prelude::*;
+
+    use super::*;
+
+    /// A 2 kg base and a 0.1 kg leg on a revolute hip (axis y), at rest,
+    /// no gravity; the hip's servo with damping `c` (N m s/rad).
+    fn world(c: f32) -> (PhysicsWorld, RigidBodyHandle, RigidBodyHandle) {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO;
+        world.integration_parameters.dt = 1e-3;
+        let base = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.0, 0.0, 0.2))
+                .can_sleep(false),
+        );
+        world.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(0.2, 0.1, 0.03).mass(2.0),
+            base,
+            &mut world.bodies,
+        );
+        let leg = world.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(0.15, 0.12, 0.12))
+                .can_sleep(false),
+        );
+        world.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(0.01, 0.01, 0.06)
+                .mass(0.1)
+                .collision_groups(InteractionGroups::none()),
+            leg,
+            &mut world.bodies,
+        );
+        let mut hip = RevoluteJointBuilder::new(Vector::Y)
+            .local_anchor1(Vector::new(0.15, 0.12, 0.0))
+            .local_anchor2(Vector::new(0.0, 0.0, 0.08));
+        if c > 0.0 {
+            hip = hip
+                .motor_model(MotorModel::ForceBased)
+                .motor_velocity(0.0, c);
+        }
+        world.multibody_joints.insert(base, leg, hip, true).unwrap();
+        // One step so that rapier has its mass matrix and Jacobians.
+        world.step();
+        (world, base, leg)
+    }
+
+    fn twist(world: &PhysicsWorld, b: RigidBodyHandle) -> Vector6<f64> {
+        let body = &world.bodies[b];
+        let (v, w) = (body.linvel(), body.angvel());
+        Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z).map(|x| x as f64)
+    }
+
+    fn check(c: f32, tolerance: f64, both_steps: bool) {
+        let (mut world, base, leg) = world(c);
+        let link = |b| world.multibody_joints.rigid_body_link(b).unwrap().id;
+        let ids = [link(base), link(leg)];
+        let m = world
+            .multibody_joints
+            .rigid_body_link(leg)
+            .unwrap()
+            .multibody;
+        let step = Step::new(&world.integration_parameters, Vector::ZERO);
+        let mobility = Mobility::of(
+            world.multibody_joints.get_multibody(m).unwrap(),
+            &ids,
+            &step,
+        )
+        .unwrap();
+        let before = [twist(&world, base), twist(&world, leg)];
+        // 2 N down and 1 N sideways on the leg, 0.05 N m about x, for one step.
+        let force = Vector::new(1.0, 0.0, -2.0);
+        let torque = Vector::new(0.05, 0.0, 0.0);
+        world.bodies[leg].add_force(force, true);
+        world.bodies[leg].add_torque(torque, true);
+        world.step();
+        let after_one = [twist(&world, base), twist(&world, leg)];
+        world.bodies[leg].reset_forces(true);
+        world.bodies[leg].reset_torques(true);
+        world.step();
+        let dt = 1e-3;
+        let p = [
+            Vector6::zeros(),
+            Vector6::new(1.0, 0.0, -2.0, 0.05, 0.0, 0.0) * dt,
+        ];
+        for (k, b) in [base, leg].into_iter().enumerate() {
+            // The model's mobility, without the safety factor.
+            let predicted = mobility.response(k, &p) / MOBILITY_SAFETY;
+            // Rapier's multibody applies a user force a substep late: 3/4 of
+            // it in the step it was set for (4 substeps), 1/4 in the next.
+            let first = after_one[k] - before[k];
+            let error = (first - predicted * 0.75).norm() / predicted.norm();
+            assert!(
+                error < tolerance,
+                "link {k}, first step: {first} against 3/4 of {predicted}: {error}"
+            );
+            if both_steps && k == 0 {
+                // The rest arrives in the next step's first substep: along the
+                // predicted response of the base, a quarter of it (measured
+                // 0.25; the leg's own next step carries 0.13 along its
+                // response, the hip's motion turning the rest).
+                let second = twist(&world, b) - after_one[k];
+                let share = second.dot(&predicted) / predicted.norm_squared();
+                assert!(
+                    (share - 0.25).abs() < 0.02,
+                    "link {k}, second step: {share} of {predicted}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_mobility_is_what_rapier_does_without_a_servo() {
+        // Measured: the base 0.5 %, the leg 3.4 % below 3/4 of the predicted
+        // response (the mass matrix rapier keeps is a substep old, and within
+        // the step the velocity increments use its Coriolis-augmented one): 5 %.
+        check(0.0, 0.05, true);
+    }
+
+    #[test]
+    fn the_mobility_holds_the_servo_implicit() {
+        // A damper of 0.05 N m s/rad against the leg's ~1e-3 kg m^2 about the
+        // hip: the substeps' exact response against the first-order weight,
+        // a few per cent (3 %). Over the first step only: in the next the
+        // servo also brakes the motion the impulse left.
+        check(0.05, 0.03, false);
+    }
+}

@@ -1,0 +1,250 @@
+//! One step of the links of a multibody that are held together (see
+//! `couple`): which groups belong to which multibody, their free twists
+//! predicted with the multibody's mobility, and the impulses solved and
+//! applied once every link's law is known.
+
+use nalgebra::{DVector, Vector3, Vector6};
+use rapier3d::prelude::{MultibodyIndex, MultibodyJointSet, RigidBodySet};
+use sandsim_law::Wrench;
+
+use crate::adapter::{vector_from_rapier, vector_to_rapier};
+use crate::couple::{halves, six, solve, Foot, Mobility};
+use crate::handover::set_user_wrench;
+use crate::predict::{Before, Step, Twist};
+use crate::tracked::{Group, JointMemory};
+use crate::tracking::GranularForces;
+
+/// The followed, dynamic tracked links of one multibody over one step.
+pub(crate) struct Coupling {
+    multibody: MultibodyIndex,
+    /// Its generalised velocity now.
+    velocity: DVector<f64>,
+    /// Per link, the impulse the sand gives it within this step (N s, N m s).
+    delivered: Vec<Vector6<f64>>,
+    mobility: Mobility,
+    /// Per link of the mobility: its group.
+    groups: Vec<usize>,
+    /// Per link: its free twist.
+    twists: Vec<Twist>,
+    /// The links whose law was evaluated (or reused) this step: link index,
+    /// the law's wrench about the centre of mass.
+    feet: Vec<(usize, Wrench)>,
+}
+
+impl Coupling {
+    /// The couplings of this step: per multibody, its tracked links that
+    /// follow their constraints, with their free twists.
+    ///
+    /// The free motion is predicted in joint space: the generalised force
+    /// of everything but the sand and the servos' damping over the last step,
+    /// `f dt = (M + C)(q' - q'_before) + C q'_before - Q_before` (`Q` the sand's
+    /// generalised impulse), is taken to act again, so that
+    /// `q'_free = q' + (M + C)^-1 (f dt - C q')`, and each link's free twist is
+    /// `J_i q'_free`. The damping is left out of the extrapolation because it
+    /// follows the velocity step by step: extrapolated, a servo that damps a
+    /// light link strongly (`C` a third of its inertia or more) makes the
+    /// prediction swing with a period of two steps. Without a last step, a
+    /// link's free twist is `u + g dt`.
+    pub fn find(
+        groups: &[Group],
+        bodies: &RigidBodySet,
+        multibodies: &MultibodyJointSet,
+        step: &Step,
+        memory: &[JointMemory],
+    ) -> Vec<Coupling> {
+        let mut by_multibody: Vec<(MultibodyIndex, Vec<(usize, usize)>)> = Vec::new();
+        for (g, group) in groups.iter().enumerate() {
+            if !group.follow {
+                continue;
+            }
+            let Some(body) = bodies.get(group.body) else {
+                continue;
+            };
+            if !body.is_dynamic() || body.mass() <= 0.0 {
+                continue;
+            }
+            let Some(link) = multibodies.rigid_body_link(group.body) else {
+                continue;
+            };
+            match by_multibody.iter_mut().find(|(m, _)| *m == link.multibody) {
+                Some((_, links)) => links.push((g, link.id)),
+                None => by_multibody.push((link.multibody, vec![(g, link.id)])),
+            }
+        }
+        let mut couplings = Vec::with_capacity(by_multibody.len());
+        for (m, links) in by_multibody {
+            let Some(multibody) = multibodies.get_multibody(m) else {
+                continue;
+            };
+            let ids: Vec<usize> = links.iter().map(|&(_, l)| l).collect();
+            let Some(mobility) = Mobility::of(multibody, &ids, step) else {
+                continue;
+            };
+            let groups_of_links: Vec<usize> = links.iter().map(|&(g, _)| g).collect();
+            let velocity = DVector::from_iterator(
+                multibody.ndofs(),
+                multibody.generalized_velocity().iter().map(|&x| x as f64),
+            );
+            let delivered = vec![Vector6::zeros(); groups_of_links.len()];
+            let remembered = memory
+                .iter()
+                .find(|mem| mem.multibody == m && mem.velocity.len() == velocity.len());
+            let free_velocity = match (remembered, mobility.joints()) {
+                (Some(mem), Some(joints)) => {
+                    let change = &velocity - &mem.velocity;
+                    let damped = DVector::from_iterator(
+                        change.len(),
+                        change.iter().zip(&joints.servo).map(|(d, c)| d * c),
+                    );
+                    Some(&velocity + &change - &joints.m_inv * (damped + &mem.impulse))
+                }
+                _ => None,
+            };
+            let twists = groups_of_links
+                .iter()
+                .enumerate()
+                .map(|(k, &g)| {
+                    let body = &bodies[groups[g].body];
+                    let v = vector_from_rapier(body.linvel());
+                    let w = vector_from_rapier(body.angvel());
+                    let free = match (&free_velocity, mobility.joints()) {
+                        (Some(q), Some(joints)) => {
+                            let u = &joints.jacobians[k] * q;
+                            Vector6::from_fn(|r, _| u[r])
+                        }
+                        _ => {
+                            let g = step.gravity * body.gravity_scale() as f64;
+                            six(&v, &w) + six(&(g * step.dt), &Vector3::zeros())
+                        }
+                    };
+                    let (v_free, w_free) = halves(&free);
+                    Twist {
+                        v,
+                        w,
+                        v_free,
+                        w_free,
+                    }
+                })
+                .collect();
+            couplings.push(Coupling {
+                multibody: m,
+                velocity,
+                delivered,
+                mobility,
+                groups: groups_of_links,
+                twists,
+                feet: Vec::new(),
+            });
+        }
+        couplings
+    }
+
+    /// The free twist of group `g` if this coupling holds it.
+    pub fn free_twist(&self, g: usize) -> Option<Twist> {
+        let k = self.groups.iter().position(|&x| x == g)?;
+        Some(self.twists[k])
+    }
+
+    /// Group `g` is in the sand with the law's wrench `law` (about its centre
+    /// of mass) on it.
+    pub fn pending(&mut self, g: usize, law: Wrench) {
+        if let Some(k) = self.groups.iter().position(|&x| x == g) {
+            self.feet.push((k, law));
+        }
+    }
+}
+
+impl GranularForces {
+    /// Solves a coupling's links in the sand together and applies their
+    /// wrenches (see `couple`).
+    pub(crate) fn settle(
+        &mut self,
+        coupling: &mut Coupling,
+        groups: &mut [Group],
+        bodies: &mut RigidBodySet,
+        step: &Step,
+    ) -> Option<JointMemory> {
+        let memory = |coupling: &Coupling| {
+            let joints = coupling.mobility.joints()?;
+            let mut impulse = DVector::zeros(coupling.velocity.len());
+            for (j, p) in joints.jacobians.iter().zip(&coupling.delivered) {
+                impulse += j.transpose() * DVector::from_column_slice(p.as_slice());
+            }
+            Some(JointMemory {
+                multibody: coupling.multibody,
+                velocity: coupling.velocity.clone(),
+                impulse,
+            })
+        };
+        if coupling.feet.is_empty() {
+            return memory(coupling);
+        }
+        let feet: Vec<Foot> = coupling
+            .feet
+            .iter()
+            .map(|(k, law)| {
+                let t = &coupling.twists[*k];
+                Foot {
+                    link: *k,
+                    law: six(&law.force, &law.torque),
+                    free: six(&t.v_free, &t.w_free),
+                }
+            })
+            .collect();
+        let impulses = solve(&coupling.mobility, &feet, step.dt);
+        let feet_of_coupling = std::mem::take(&mut coupling.feet);
+        for (k, law) in &feet_of_coupling {
+            let group = &mut groups[coupling.groups[*k]];
+            let Some(body) = bodies.get_mut(group.body) else {
+                continue;
+            };
+            let Some(impulses) = &impulses else {
+                self.reject(group, body, true);
+                continue;
+            };
+            // Rapier's multibody integrates a user force a substep late (a
+            // force set before a step of `N` substeps acts over its last
+            // `N - 1` substeps and the next step's first; `couple`'s tests
+            // measure it): left as it is, a shift of `dt / N` in time.
+            // Handing `(N p - p_last)/(N - 1)` to undo it rang on the hexapod.
+            let delivered = impulses[*k];
+            coupling.delivered[*k] = delivered;
+            let (force, torque) = halves(&(delivered / step.dt));
+            let applied = Wrench {
+                force,
+                torque,
+                point: law.point,
+            };
+            if !(vector_to_rapier(&force).is_finite() && vector_to_rapier(&torque).is_finite()) {
+                self.reject(group, body, true);
+                continue;
+            }
+            // The read-back: each collider's share of the law, scaled by
+            // how much of the law's force the link got.
+            let f2 = law.force.norm_squared();
+            let scale = if f2 > 0.0 {
+                (force.dot(&law.force) / f2).max(0.0)
+            } else {
+                0.0
+            };
+            for &i in &group.members {
+                let t = &mut self.tracked[i];
+                t.last = t.share.map(|s| Wrench {
+                    force: s.force * scale,
+                    torque: s.torque * scale,
+                    point: s.point,
+                });
+            }
+            group.forced = set_user_wrench(body, &applied);
+            let twist = &coupling.twists[*k];
+            group.before = Some(Before {
+                linvel: twist.v,
+                angvel: twist.w,
+                force,
+                torque,
+            });
+            group.last = Some(applied);
+        }
+        memory(coupling)
+    }
+}
