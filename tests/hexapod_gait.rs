@@ -38,7 +38,7 @@ fn walk(alpha: f64, airflow: f64) -> (f64, f64, f64) {
 #[test]
 fn the_tripod_gait_walks_forward_and_sinks_deeper_in_weaker_sand() {
     let (distance, forward, depth) = walk(35.0, 0.0);
-    // 4.5 s of gait at one stride a second: measured 1.41 m (0.31 m/s); an
+    // 4.5 s of gait at one stride a second: measured 1.22 m (0.27 m/s); an
     // open-loop tripod gait also yaws, so ask for most of it to be forward.
     assert!(distance > 1.0, "moved only {distance} m");
     assert!(

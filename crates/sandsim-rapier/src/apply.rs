@@ -42,9 +42,9 @@ impl GranularForces {
     }
 
     /// [`apply`](Self::apply) for worlds with multibodies (robots): the
-    /// tracked links of one multibody that follow their constraints
-    /// ([`follow_constraints`](Self::follow_constraints)) are held and
-    /// clamped together, each with the mobility the multibody gives it (a
+    /// tracked links of one multibody marked with
+    /// [`couple_multibody`](Self::couple_multibody) are held and clamped
+    /// together, each with the mobility the multibody gives it (a
     /// wrench on one foot moves the whole robot), instead of each with its
     /// own mass. Their free twist is predicted with the same mobility. See
     /// `docs/plugin.md`.

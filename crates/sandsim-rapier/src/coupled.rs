@@ -54,7 +54,7 @@ impl Coupling {
     ) -> Vec<Coupling> {
         let mut by_multibody: Vec<(MultibodyIndex, Vec<(usize, usize)>)> = Vec::new();
         for (g, group) in groups.iter().enumerate() {
-            if !group.follow {
+            if !(group.follow && group.couple) {
                 continue;
             }
             let Some(body) = bodies.get(group.body) else {

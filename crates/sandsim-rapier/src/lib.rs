@@ -50,8 +50,9 @@
 //! Bodies moved by joints or contacts (a robot's feet) should call
 //! [`GranularForces::follow_constraints`]: their free twist then includes the
 //! constraint wrench measured over the last step. The links of a rapier
-//! multibody are better served by [`GranularForces::apply_with_multibodies`],
-//! which holds a robot's feet together, each with the mobility the multibody
+//! multibody can be marked with [`GranularForces::couple_multibody`] and
+//! stepped with [`GranularForces::apply_with_multibodies`], which holds a
+//! robot's feet together, each with the mobility the multibody
 //! gives it instead of its own mass (a foot under a 5 kg robot is not a
 //! 0.1 kg body). `apply` resets the user
 //! forces and torques of the bodies it drives: add your own after it. The

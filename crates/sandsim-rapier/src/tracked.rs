@@ -43,6 +43,9 @@ pub(crate) struct Group {
     /// Whether the free motion is predicted with the constraint wrench measured
     /// over the last step ([`GranularForces::follow_constraints`]).
     pub(crate) follow: bool,
+    /// Whether it is held together with its multibody's other coupled links
+    /// ([`GranularForces::couple_multibody`]).
+    pub(crate) couple: bool,
     /// The twist at the last `apply` and the granular wrench applied then
     /// (about the centre of mass), for the measured constraint wrench.
     pub(crate) before: Option<Before>,

@@ -32,6 +32,8 @@ pub struct GranularForces {
     pub(crate) stats: PluginStats,
     /// Bodies whose free motion is predicted with their measured constraint wrench.
     pub(crate) following: Vec<RigidBodyHandle>,
+    /// Links held together with their multibody's other coupled links.
+    pub(crate) coupled: Vec<RigidBodyHandle>,
     /// How the law is computed.
     pub(crate) options: EvalOptions,
     /// What each coupled multibody did over the last step (see `coupled`).
@@ -67,6 +69,7 @@ impl GranularForces {
             rejected: 0,
             stats: PluginStats::default(),
             following: Vec::new(),
+            coupled: Vec::new(),
             options: EvalOptions::default(),
             joint_memory: Vec::new(),
         }
@@ -176,6 +179,7 @@ impl GranularForces {
                     key: ReuseKey::default(),
                     culled: false,
                     follow: self.following.contains(&t.body),
+                    couple: self.coupled.contains(&t.body),
                     before: None,
                     law: None,
                 }),
@@ -225,6 +229,24 @@ impl GranularForces {
             self.track(colliders, h, edge_length)?;
         }
         Ok(marked.len())
+    }
+
+    /// Holds `body` (a link of a rapier multibody, with tracked colliders)
+    /// together with the other coupled links of its multibody in
+    /// [`apply_with_multibodies`](Self::apply_with_multibodies): each with the
+    /// mobility the multibody gives it rather than its own mass, the free
+    /// motion predicted in joint space (see `docs/plugin.md`). Implies
+    /// [`follow_constraints`](Self::follow_constraints). Returns `false` if
+    /// `body` has no tracked collider.
+    pub fn couple_multibody(&mut self, body: RigidBodyHandle) -> bool {
+        if !self.coupled.contains(&body) {
+            self.coupled.push(body);
+        }
+        let followed = self.follow_constraints(body);
+        if let Some(&g) = self.group_index.get(&body) {
+            self.groups[g].couple = true;
+        }
+        followed
     }
 
     /// Predicts the free motion of `body` (which must have tracked colliders)

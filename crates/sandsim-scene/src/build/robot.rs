@@ -166,6 +166,11 @@ pub(crate) fn insert(
     let handles = description
         .insert(world, sand, &checked.world_from_root, r.fixed)
         .map_err(|e| place.at("urdf", e.to_string()))?;
+    if r.coupling == crate::model::Coupling::Multibody {
+        for foot in &handles.feet {
+            sand.couple_multibody(foot.body);
+        }
+    }
     let mut actuators = Actuators::new(&description, &handles, r.gains);
     actuators.hold_current(world);
     let gait = r.controller.gait.map_joints(|_, joint| {

@@ -14,7 +14,7 @@ use sandsim_law::{Effect, Law};
 use serde::Deserialize;
 
 pub use body::{Body, Motion, ShapeKind};
-pub use robot::{ControllerSpec, DEFAULT_GAINS, LinkResolution, Robot};
+pub use robot::{ControllerSpec, Coupling, DEFAULT_GAINS, LinkResolution, Robot};
 pub use vec3::Vec3;
 
 /// A scene: time stepping, the granular medium, bodies, robots and the ROS 2

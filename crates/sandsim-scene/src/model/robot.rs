@@ -28,6 +28,7 @@ pub const DEFAULT_GAINS: Gains = Gains {
 /// resolution = 0.004                        # m, facet edge of the feet's primitives
 /// link_resolution = [{ links = "leg_l.*", edge = 0.003 }]
 /// gains = { stiffness = 20.0, damping = 0.5 }   # N m/rad, N m s/rad (N/m, N s/m)
+/// coupling = "links"                        # links | multibody (see `Coupling`)
 /// [robots.controller]
 /// type = "tripod"                           # hold | tripod | trot | burrow | velocity
 /// start = 0.5                               # s: stand until then
@@ -64,9 +65,29 @@ pub struct Robot {
     /// Servo gains of every actuated joint (default [`DEFAULT_GAINS`]).
     #[serde(default = "default_gains")]
     pub gains: Gains,
+    /// How the sand holds the feet (default [`Coupling::Links`]).
+    #[serde(default)]
+    pub coupling: Coupling,
     /// The built-in controller (default: hold every joint from the start).
     #[serde(default)]
     pub controller: ControllerSpec,
+}
+
+/// How the sand's hold on a robot's feet is judged (scene key `coupling`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Coupling {
+    /// Each foot by itself, with its own mass and the constraint wrench of
+    /// the last step. Robust; its error is first order in the time step with
+    /// a large constant (the hexapod's distance 18 % off at 1 ms).
+    #[default]
+    Links,
+    /// All feet of the robot together, each with the mobility the whole
+    /// robot gives it (`sandsim_rapier::GranularForces::couple_multibody`,
+    /// `docs/plugin.md`): the hexapod's distance 5.5 % off at 1 ms and no
+    /// ringing; the quadruped's light two-joint legs still ring at 1 ms with
+    /// it (its figures in `docs/convergence/`).
+    Multibody,
 }
 
 fn default_gains() -> Gains {
@@ -118,6 +139,7 @@ impl Robot {
             resolution: None,
             link_resolution: Vec::new(),
             gains: DEFAULT_GAINS,
+            coupling: Coupling::Links,
             controller: ControllerSpec::default(),
         }
     }

@@ -262,3 +262,17 @@ fn robot_controller_key_unknown_or_missing() {
     );
     assert!(line.contains("period"), "{line}");
 }
+
+#[test]
+fn robot_coupling_unknown() {
+    let line = rejects(
+        "robot_coupling_unknown",
+        &robot("coupling = \"rigid\"\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].coupling",
+    );
+    assert!(
+        line.contains("rigid") && line.contains("links") && line.contains("multibody"),
+        "{line}"
+    );
+}
