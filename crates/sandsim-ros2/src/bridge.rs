@@ -6,7 +6,7 @@
 //! | topic | type | what |
 //! |---|---|---|
 //! | `/clock` | rosgraph_msgs/msg/Clock | simulation time |
-//! | `<ns>/<link>/granular_wrench` | geometry_msgs/msg/WrenchStamped | each foot's granular wrench, world frame, torque about the link origin |
+//! | `<ns>/<link>/granular_wrench` | geometry_msgs/msg/WrenchStamped | each foot's granular wrench, world frame, torque about the link origin: the mean over the steps since the last message |
 //! | `<ns>/joint_states` | sensor_msgs/msg/JointState | every actuated joint |
 //! | `/tf` | tf2_msgs/msg/TFMessage | every link's pose in the world frame |
 //! | `<ns>/joint_commands` (in) | sensor_msgs/msg/JointState | targets by joint name |

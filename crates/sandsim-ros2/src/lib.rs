@@ -21,6 +21,7 @@
 
 pub mod bridge;
 pub mod link;
+mod mean;
 pub mod msg;
 pub mod netns;
 pub mod record;

@@ -12,6 +12,7 @@ use sandsim_scene::{Observer, ObserverError, Sim};
 use sandsim_urdf::actuators::Command;
 
 use crate::bridge::{Bridge, BridgeConfig, BridgeError, RobotConfig, WORLD_FRAME};
+use crate::mean::FootMeans;
 use crate::msg::{Clock, Header, JointState, TFMessage, Time, TransformStamped, WrenchStamped};
 use crate::record::{RecordError, Recorder};
 
@@ -43,6 +44,8 @@ pub struct Ros2Link {
     warned: Vec<BTreeSet<String>>,
     /// When the run started (wall clock), for the pacing.
     started: Instant,
+    /// The foot wrenches since the last message.
+    means: FootMeans,
 }
 
 impl Ros2Link {
@@ -98,6 +101,7 @@ impl Ros2Link {
             lockstep_timeout: ros2.and(settings.lockstep_timeout()),
             warned: vec![BTreeSet::new(); robots.len()],
             started: Instant::now(),
+            means: FootMeans::new(sim),
         })
     }
 
@@ -140,8 +144,8 @@ impl Ros2Link {
         }
     }
 
-    /// Publishes (and records) the state at `stamp`: clock, foot wrenches,
-    /// joint states, tf.
+    /// Publishes (and records) the state at `stamp`: clock, foot wrenches
+    /// (each the mean over the steps since the last message), joint states, tf.
     fn publish(&mut self, stamp: Time, sim: &Sim) -> Result<(), ObserverError> {
         let fail = |e: BridgeError| ObserverError(format!("ros2: {e}"));
         let record = |e: RecordError| ObserverError(format!("recording: {e}"));
@@ -155,8 +159,11 @@ impl Ros2Link {
         }
         let mut tf = TFMessage::default();
         for (i, robot) in sim.robots().iter().enumerate() {
-            let wrenches: Vec<WrenchStamped> = (0..robot.feet().len())
-                .map(|k| WrenchStamped::from_wrench(stamp, WORLD_FRAME, &sim.foot_wrench(i, k)))
+            let wrenches: Vec<WrenchStamped> = self
+                .means
+                .mean(sim, i)
+                .iter()
+                .map(|w| WrenchStamped::from_wrench(stamp, WORLD_FRAME, w))
                 .collect();
             let states = sim.joint_states(i);
             let joints = JointState {
@@ -217,6 +224,7 @@ impl Ros2Link {
         let stamp = Time::from_seconds(time)
             .ok_or_else(|| ObserverError(format!("ros2: time {time} s has no ROS 2 stamp")))?;
         self.publish(stamp, sim)?;
+        self.means.reset();
         let (Some(timeout), true) = (self.lockstep_timeout, self.bridge.is_some()) else {
             if let Some(f) = self.real_time_factor {
                 let due = Duration::try_from_secs_f64(time / f).map_err(|_| {
@@ -299,6 +307,7 @@ impl Observer for Ros2Link {
     }
 
     fn after_step(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
+        self.means.add(sim);
         self.published(sim)
     }
 

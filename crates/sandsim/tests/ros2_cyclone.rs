@@ -53,7 +53,8 @@ fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
     assert!(clock.windows(2).all(|w| w[1] > w[0]));
     assert_eq!(*clock.last().unwrap(), 3_000_000_000);
 
-    // The probe's wrench: the run's own figures (its CSV, every step).
+    // The probe's wrench: the run's own figures (its CSV, every step),
+    // averaged over each reporting period (100 Hz: the 10 steps before it).
     let fz = common::csv_column(&out.join("robot_burrower.csv"), "probe_fz_n");
     let wrenches = heard["wrench"].as_array().unwrap();
     assert!(wrenches.len() > 200);
@@ -64,7 +65,7 @@ fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
         // The same f64 through CDR and Python's repr on one side, the CSV's
         // shortest decimal on the other; serde_json's default float parser
         // may round the last bit (1 ulp: 2.2e-16 relative).
-        let (got, want) = (w[4].as_f64().unwrap(), common::at(&fz, t));
+        let (got, want) = (w[4].as_f64().unwrap(), common::mean_until(&fz, t, 10));
         assert!(
             (got - want).abs() <= 4e-16 * want.abs(),
             "at t = {t} s: {got} vs {want}"

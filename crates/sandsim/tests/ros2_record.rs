@@ -64,7 +64,8 @@ fn an_independent_reader_decodes_the_recording_to_the_run() {
         assert_eq!(m[0].as_i64().unwrap(), ns);
         assert_eq!(m[1].as_i64().unwrap(), ns);
     }
-    // The probe's wrench at each recorded time equals the run's CSV row.
+    // The probe's wrench at each recorded time is the mean of the run's CSV
+    // rows over the reporting period (100 Hz: the 10 steps of 1 ms before it).
     let fz = common::csv_column(&out.join("robot_burrower.csv"), "probe_fz_n");
     let wrenches = topics["/burrower/probe/granular_wrench"]["messages"]
         .as_array()
@@ -73,7 +74,7 @@ fn an_independent_reader_decodes_the_recording_to_the_run() {
         let t = m[0].as_i64().unwrap() as f64 * 1e-9;
         assert_eq!(m[1][0], "world");
         // The same f64 (serde_json's parser may round the last bit).
-        let (got, want) = (m[1][3].as_f64().unwrap(), common::at(&fz, t));
+        let (got, want) = (m[1][3].as_f64().unwrap(), common::mean_until(&fz, t, 10));
         assert!(
             (got - want).abs() <= 4e-16 * want.abs().max(1e-300),
             "t = {t}: {got} vs {want}"

@@ -36,6 +36,10 @@ struct RobotTrack {
     run: RobotRun,
     /// Whether the controller has started (distance and work count from then).
     started: bool,
+    /// Per foot, the granular force summed over the steps since the last
+    /// sample (N), and how many steps that is: a sample reports the mean.
+    force_sums: Vec<Vector3<f64>>,
+    summed: usize,
 }
 
 /// Records a run: every body's and robot's samples (thinned to at most
@@ -95,6 +99,8 @@ impl Recorder {
             .iter()
             .map(|r| RobotTrack {
                 started: false,
+                force_sums: vec![Vector3::zeros(); r.feet().len()],
+                summed: 0,
                 run: RobotRun {
                     name: r.name().to_string(),
                     mass: r.mass(),
@@ -163,13 +169,33 @@ impl Recorder {
             track.run.work += power * dt;
         }
         let mut feet = Vec::with_capacity(track.run.feet.len());
+        if t > 0.0 {
+            track.summed += 1;
+        }
         for (k, f) in track.run.feet.iter_mut().enumerate() {
             let depth = sim.foot_depth(r, k);
             let force = sim.foot_force(r, k);
             f.final_depth = depth;
             f.max_depth = f.max_depth.max(depth);
             f.peak_force = f.peak_force.max(force.norm());
-            feet.push(FootSample { force, depth });
+            if t > 0.0 {
+                track.force_sums[k] += force;
+            }
+            // The mean over the steps since the last sample (the step's own
+            // force when that is one step, or none at the start).
+            let reported = if track.summed > 1 {
+                track.force_sums[k] / track.summed as f64
+            } else {
+                force
+            };
+            feet.push(FootSample {
+                force: reported,
+                depth,
+            });
+        }
+        if keep {
+            track.force_sums.fill(Vector3::zeros());
+            track.summed = 0;
         }
         track.run.final_position = base;
         if keep {
@@ -198,7 +224,9 @@ impl Recorder {
                 .iter()
                 .map(|t| RobotTrack {
                     run: t.run.clone(),
-                    ..*t
+                    started: t.started,
+                    force_sums: t.force_sums.clone(),
+                    summed: t.summed,
                 })
                 .collect(),
             stride: self.stride,
@@ -297,5 +325,62 @@ impl Observer for Recorder {
             self.record_robot(sim, r, keep);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    // A thinned recording's foot forces are the mean over the steps each
+    // sample stands for, not the last step's.
+    use super::*;
+
+    /// Every step's vertical force on robot 0's foot `k`, N.
+    struct EveryStep(usize, Vec<f64>);
+
+    impl Observer for EveryStep {
+        fn after_step(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
+            self.1.push(sim.foot_force(0, self.0).z);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_thinned_sample_reports_the_mean_force_of_its_steps() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/burrower.toml");
+        let mut scene = crate::load(path).unwrap();
+        // 21 000 steps: more than MAX_SAMPLES, so every second step is kept.
+        scene.simulation.timestep = 1e-4;
+        scene.simulation.duration = 2.1;
+        let mut sim = Sim::build(&scene).unwrap();
+        let mut recorder = Recorder::new(&sim);
+        let mut probe = EveryStep(1, Vec::new());
+        sim.run(&mut [&mut recorder, &mut probe]).unwrap();
+        let recording = recorder.finish(&sim);
+        let samples = &recording.robots[0].samples;
+        assert_eq!(recorder_stride(&scene), 2);
+        // Sample j (j >= 1) is kept after step 2j and stands for steps 2j-1 and 2j.
+        let mut compared = 0;
+        for (j, s) in samples.iter().enumerate().skip(1).take(10_000) {
+            let (a, b) = (probe.1[2 * j - 2], probe.1[2 * j - 1]);
+            let mean = (a + b) / 2.0;
+            // The mean of two floats, computed as (a + b) / 2 both ways.
+            assert_eq!(s.feet[1].force.z, mean, "sample {j}");
+            compared += 1;
+        }
+        assert_eq!(compared, 10_000);
+        // The probe's force changes step to step while it digs: the mean is
+        // not the last step's sample.
+        assert!(
+            samples
+                .iter()
+                .skip(1)
+                .enumerate()
+                .any(|(j, s)| s.feet[1].force.z != probe.1[2 * j + 1])
+        );
+    }
+
+    fn recorder_stride(scene: &crate::Scene) -> usize {
+        scene.simulation.steps().div_ceil(MAX_SAMPLES)
     }
 }

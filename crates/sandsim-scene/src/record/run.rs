@@ -63,7 +63,9 @@ pub struct BodyRun {
 /// One recorded instant of a foot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FootSample {
-    /// Granular force on the foot over the step that ends here, N, world frame.
+    /// Granular force on the foot, N, world frame: the mean over the steps
+    /// since the last sample (the impulse over that time divided by it; one
+    /// step unless the run's samples are thinned).
     pub force: Vector3<f64>,
     /// Depth of the foot's lowest point below the free surface, m.
     pub depth: f64,

@@ -97,6 +97,23 @@ pub fn at(column: &[(f64, f64)], t: f64) -> f64 {
         .1
 }
 
+/// The mean of `column` over the `steps` rows that end at time `t` (s),
+/// summed from zero in row order as the bridge sums a reporting period; the
+/// row itself at t = 0 (no step before it).
+#[allow(dead_code)]
+pub fn mean_until(column: &[(f64, f64)], t: f64, steps: usize) -> f64 {
+    let i = column
+        .iter()
+        .position(|(time, _)| (time - t).abs() < 1e-9)
+        .unwrap_or_else(|| panic!("no row at t = {t} s"));
+    if i == 0 {
+        return column[0].1;
+    }
+    let first = i + 1 - steps.min(i);
+    let sum = column[first..=i].iter().fold(0.0, |acc, (_, v)| acc + v);
+    sum / (i + 1 - first) as f64
+}
+
 /// A ROS 2 node `name` in `domain`, and a topic maker with the bridge's QoS.
 pub struct Peer {
     pub node: ros2_client::Node,
