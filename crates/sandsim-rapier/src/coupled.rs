@@ -32,15 +32,16 @@ pub(crate) struct Coupling {
 }
 
 impl Coupling {
-    /// The couplings of this step: per multibody, its tracked links that
-    /// follow their constraints, with their free twists.
+    /// The couplings of this step: per multibody, its coupled tracked links
+    /// ([`GranularForces::couple_multibody`]), with their free twists.
     ///
     /// The free motion is predicted in joint space: the generalised force
     /// of everything but the sand and the servos' damping over the last step,
     /// `f dt = (M + C)(q' - q'_before) + C q'_before - Q_before` (`Q` the sand's
     /// generalised impulse), is taken to act again, so that
     /// `q'_free = q' + (M + C)^-1 (f dt - C q')`, and each link's free twist is
-    /// `J_i q'_free`. The damping is left out of the extrapolation because it
+    /// `J_i q'_free` (`(M + C)^-1` times the mobility's safety factor, as in
+    /// the solve, so that rest stays the fixed point). The damping is left out of the extrapolation because it
     /// follows the velocity step by step: extrapolated, a servo that damps a
     /// light link strongly (`C` a third of its inertia or more) makes the
     /// prediction swing with a period of two steps. Without a last step, a
