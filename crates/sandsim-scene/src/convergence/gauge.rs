@@ -134,7 +134,11 @@ impl Observer for Gauge {
             // the depth there.
             let cycle_ended = match track.gauged.period {
                 Some(p) if track.burrow => {
-                    let done = track.gauged.feet[0].depth_after_cycle.len();
+                    let done = track
+                        .gauged
+                        .feet
+                        .first()
+                        .map_or(0, |f| f.depth_after_cycle.len());
                     end >= track.start + (done + 1) as f64 * p - dt / 2.0
                 }
                 _ => false,
