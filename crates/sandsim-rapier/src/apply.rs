@@ -73,7 +73,11 @@ impl GranularForces {
         let mut groups = std::mem::take(&mut self.groups);
         let mut scratch = std::mem::take(&mut self.scratch);
         let mut couplings = match multibodies {
-            Some(m) => Coupling::find(&groups, bodies, m, &step, &self.joint_memory),
+            Some(m) => Coupling::find(&groups, bodies, m, &step, &self.joint_memory, |g| {
+                bodies
+                    .get(groups[g].body)
+                    .is_some_and(|body| !self.surely_culled(&groups[g], body, colliders, &step))
+            }),
             None => Vec::new(),
         };
         for (g, group) in groups.iter_mut().enumerate() {
@@ -93,6 +97,7 @@ impl GranularForces {
                 couplings[c].pending(g, law);
             }
         }
+        self.stats.joint_spaces += couplings.iter().filter(|c| c.has_joints()).count() as u64;
         let mut memory = Vec::with_capacity(couplings.len());
         for coupling in &mut couplings {
             memory.extend(self.settle(coupling, &mut groups, bodies, &step));
@@ -157,6 +162,37 @@ impl GranularForces {
         });
     }
 
+    /// How far ahead a body's pose may move in this step's evaluation, s:
+    /// the drag is integrated over the whole step; kinematic bodies are
+    /// evaluated where they are.
+    fn horizon(&self, dynamic: bool, step: &Step) -> f64 {
+        match (dynamic, self.split.is_some()) {
+            (true, true) => step.dt,
+            (true, false) => step.ahead,
+            (false, _) => 0.0,
+        }
+    }
+
+    /// The quick culling test of `group` (on `body`, untouched): every
+    /// tracked collider surely above the sand over this step.
+    fn surely_culled(
+        &self,
+        group: &Group,
+        body: &RigidBody,
+        colliders: &ColliderSet,
+        step: &Step,
+    ) -> bool {
+        surely_above(
+            &self.tracked,
+            colliders,
+            &group.members,
+            body,
+            step,
+            self.horizon(body.is_dynamic(), step),
+            self.medium.surface(),
+        )
+    }
+
     /// Cull, predict, reuse or evaluate, then hold or clamp and apply; a
     /// coupled link (its free twist given) stops after the law, `Pending`.
     fn apply_body(
@@ -177,22 +213,9 @@ impl GranularForces {
             return Outcome::Done;
         };
         let dynamic = body.is_dynamic();
-        // The drag is integrated over the whole step.
-        let horizon = match (dynamic, self.split.is_some()) {
-            (true, true) => dt,
-            (true, false) => step.ahead,
-            (false, _) => 0.0,
-        };
+        let horizon = self.horizon(dynamic, step);
         let members = &group.members;
-        if surely_above(
-            &self.tracked,
-            colliders,
-            members,
-            body,
-            step,
-            horizon,
-            surface,
-        ) {
+        if self.surely_culled(group, body, colliders, step) {
             let forced = dynamic
                 && (body.user_force() != Vector::ZERO || body.user_torque() != Vector::ZERO);
             let com = body.mass_properties().world_com;

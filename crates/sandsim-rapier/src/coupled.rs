@@ -8,7 +8,7 @@ use rapier3d::prelude::{MultibodyIndex, MultibodyJointSet, RigidBodySet};
 use sandsim_law::Wrench;
 
 use crate::adapter::{vector_from_rapier, vector_to_rapier};
-use crate::couple::{halves, six, solve, Foot, Mobility};
+use crate::couple::{halves, six, solve, Foot, JointSpace};
 use crate::handover::set_user_wrench;
 use crate::predict::{Before, Step, Twist};
 use crate::tracked::{Group, JointMemory};
@@ -21,7 +21,9 @@ pub(crate) struct Coupling {
     velocity: DVector<f64>,
     /// Per link, the impulse the sand gives it within this step (N s, N m s).
     delivered: Vec<Vector6<f64>>,
-    mobility: Mobility,
+    /// Its joint-space operators; `None` while every link is surely above
+    /// the sand (culled before its free twist is needed).
+    joints: Option<JointSpace>,
     /// Per link of the mobility: its group.
     groups: Vec<usize>,
     /// Per link: its free twist.
@@ -46,12 +48,17 @@ impl Coupling {
     /// light link strongly (`C` a third of its inertia or more) makes the
     /// prediction swing with a period of two steps. Without a last step, a
     /// link's free twist is `u + g dt`.
+    ///
+    /// `near(g)` says whether group `g` may reach the sand this step (it
+    /// fails the quick culling test): a multibody none of whose links may is
+    /// given no operators (its links are culled on their current twist).
     pub fn find(
         groups: &[Group],
         bodies: &RigidBodySet,
         multibodies: &MultibodyJointSet,
         step: &Step,
         memory: &[JointMemory],
+        near: impl Fn(usize) -> bool,
     ) -> Vec<Coupling> {
         let mut by_multibody: Vec<(MultibodyIndex, Vec<(usize, usize)>)> = Vec::new();
         for (g, group) in groups.iter().enumerate() {
@@ -78,7 +85,14 @@ impl Coupling {
                 continue;
             };
             let ids: Vec<usize> = links.iter().map(|&(_, l)| l).collect();
-            let Some(mobility) = Mobility::of(multibody, &ids, step) else {
+            let joints = if links.iter().any(|&(g, _)| near(g)) {
+                let Some(joints) = JointSpace::of(multibody, &ids, step) else {
+                    continue;
+                };
+                Some(joints)
+            } else if JointSpace::has_shape(multibody) {
+                None
+            } else {
                 continue;
             };
             let groups_of_links: Vec<usize> = links.iter().map(|&(g, _)| g).collect();
@@ -90,7 +104,7 @@ impl Coupling {
             let remembered = memory
                 .iter()
                 .find(|mem| mem.multibody == m && mem.velocity.len() == velocity.len());
-            let free_velocity = match (remembered, mobility.joints()) {
+            let free_velocity = match (remembered, &joints) {
                 (Some(mem), Some(joints)) => {
                     let change = &velocity - &mem.velocity;
                     let damped = DVector::from_iterator(
@@ -108,7 +122,7 @@ impl Coupling {
                     let body = &bodies[groups[g].body];
                     let v = vector_from_rapier(body.linvel());
                     let w = vector_from_rapier(body.angvel());
-                    let free = match (&free_velocity, mobility.joints()) {
+                    let free = match (&free_velocity, &joints) {
                         (Some(q), Some(joints)) => {
                             let u = &joints.jacobians[k] * q;
                             Vector6::from_fn(|r, _| u[r])
@@ -131,13 +145,18 @@ impl Coupling {
                 multibody: m,
                 velocity,
                 delivered,
-                mobility,
+                joints,
                 groups: groups_of_links,
                 twists,
                 feet: Vec::new(),
             });
         }
         couplings
+    }
+
+    /// Whether its joint-space operators were computed (a link may reach the sand).
+    pub fn has_joints(&self) -> bool {
+        self.joints.is_some()
     }
 
     /// The free twist of group `g` if this coupling holds it.
@@ -166,10 +185,12 @@ impl GranularForces {
         step: &Step,
     ) -> Option<JointMemory> {
         let memory = |coupling: &Coupling| {
-            let joints = coupling.mobility.joints()?;
             let mut impulse = DVector::zeros(coupling.velocity.len());
-            for (j, p) in joints.jacobians.iter().zip(&coupling.delivered) {
-                impulse += j.transpose() * DVector::from_column_slice(p.as_slice());
+            // Without operators no link was in the sand: no impulse.
+            if let Some(joints) = &coupling.joints {
+                for (j, p) in joints.jacobians.iter().zip(&coupling.delivered) {
+                    impulse += j.transpose() * DVector::from_column_slice(p.as_slice());
+                }
             }
             Some(JointMemory {
                 multibody: coupling.multibody,
@@ -180,21 +201,28 @@ impl GranularForces {
         if coupling.feet.is_empty() {
             return memory(coupling);
         }
+        // The mobility among the links in the sand (the others get nothing).
         let feet: Vec<Foot> = coupling
             .feet
             .iter()
-            .map(|(k, law)| {
+            .enumerate()
+            .map(|(i, (k, law))| {
                 let t = &coupling.twists[*k];
                 Foot {
-                    link: *k,
+                    link: i,
                     law: six(&law.force, &law.torque),
                     free: six(&t.v_free, &t.w_free),
                 }
             })
             .collect();
-        let impulses = solve(&coupling.mobility, &feet, step.dt);
+        let links: Vec<usize> = coupling.feet.iter().map(|&(k, _)| k).collect();
+        let impulses = coupling
+            .joints
+            .as_ref()
+            .and_then(|joints| joints.among(&links))
+            .and_then(|mobility| solve(&mobility, &feet, step.dt));
         let feet_of_coupling = std::mem::take(&mut coupling.feet);
-        for (k, law) in &feet_of_coupling {
+        for (i, (k, law)) in feet_of_coupling.iter().enumerate() {
             let group = &mut groups[coupling.groups[*k]];
             let Some(body) = bodies.get_mut(group.body) else {
                 continue;
@@ -208,7 +236,7 @@ impl GranularForces {
             // `N - 1` substeps and the next step's first; `couple`'s tests
             // measure it): left as it is, a shift of `dt / N` in time.
             // Handing `(N p - p_last)/(N - 1)` to undo it rang on the hexapod.
-            let delivered = impulses[*k];
+            let delivered = impulses[i];
             coupling.delivered[*k] = delivered;
             let (force, torque) = halves(&(delivered / step.dt));
             let applied = Wrench {

@@ -20,6 +20,11 @@ pub struct PluginStats {
     /// Bodies skipped because every tracked collider's bounding sphere lay
     /// wholly above the surface, even after this step's motion (summed over steps).
     pub bodies_culled: u64,
+    /// Multibodies whose joint-space mobility was computed for their coupled
+    /// links ([`GranularForces::couple_multibody`](crate::GranularForces::couple_multibody)),
+    /// summed over steps: none while every coupled link of a multibody is
+    /// surely above the sand.
+    pub joint_spaces: u64,
     /// Evaluations of the law (one per collider and evaluation).
     pub law_evaluations: u64,
     /// Evaluations of the inertial drag term: per collider and step in the

@@ -55,6 +55,8 @@ pub use record::{
     RobotRun, RobotSample, RobotSummary, Sample, Summary, WriteError, file_stem,
 };
 pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, ToleranceChoice};
+/// The plugin's counters, as [`Sim::stats`] returns them.
+pub use sandsim_rapier::PluginStats;
 
 /// Builds `scene` and runs it to its duration with a [`Recorder`] (and any
 /// further `observers`, called after it); returns the recording.

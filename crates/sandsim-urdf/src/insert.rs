@@ -96,7 +96,9 @@ impl RobotDescription {
         for (k, joint) in handles.joints.iter().enumerate() {
             joints[joint_of[k]] = joint.joint;
         }
-        // Mesh collision shapes, which rapier's loader skips.
+        // Mesh collision shapes, which rapier's loader skips. Links of one
+        // mesh at one pose (a hexapod's six legs) share one hull.
+        let mut hulls: Vec<(Vec<rapier3d::prelude::Vector>, ColliderBuilder)> = Vec::new();
         for (index, link) in self.robot.links.iter().enumerate() {
             let Some(body) = links[index] else { continue };
             for collision in &link.collision {
@@ -110,6 +112,14 @@ impl RobotDescription {
                     .iter()
                     .map(|p| vector_to_rapier(&p.coords))
                     .collect();
+                if let Some((_, hull)) = hulls.iter().find(|(known, _)| *known == points) {
+                    world.colliders.insert_with_parent(
+                        hull.clone().density(0.0).collision_groups(ROBOT_GROUPS),
+                        body,
+                        &mut world.bodies,
+                    );
+                    continue;
+                }
                 let degenerate = || UrdfError::MeshUnreadable {
                     file: self.urdf.clone(),
                     link: link.name.clone(),
@@ -132,6 +142,7 @@ impl RobotDescription {
                         hull = coarse;
                     }
                 }
+                hulls.push((points, hull.clone()));
                 world.colliders.insert_with_parent(
                     hull.density(0.0).collision_groups(ROBOT_GROUPS),
                     body,

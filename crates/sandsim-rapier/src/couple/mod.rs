@@ -38,31 +38,28 @@ const SWEEPS: usize = 100;
 /// at the price of settling at half the error per step instead of at once.
 pub(crate) const MOBILITY_SAFETY: f64 = 2.0;
 
-/// How a multibody's tracked links move under impulses on them.
+/// How some of a multibody's tracked links move under impulses on them.
 pub(crate) struct Mobility {
     n: usize,
     /// `A_ij`, row-major `n x n`: the change of link `i`'s twist (velocity of
     /// its centre of mass, m/s; angular velocity, rad/s; world frame) per unit
     /// impulse on link `j` (N s; N m s about its centre of mass).
     blocks: Vec<Matrix6<f64>>,
-    /// In joint space: `(M + C)^-1`, the servos' implicit damping `C` (its
-    /// diagonal, kg m^2 or kg: damping times the step), and each link's body
-    /// Jacobian (6 x dofs). Empty for a mobility made of blocks (tests).
-    joints: Option<JointSpace>,
 }
 
 /// A multibody's joint-space operators over the coming step.
 pub(crate) struct JointSpace {
-    /// `(M + C)^-1`.
+    /// `(M + C)^-1`: the joint-space mass matrix `M` with the servos'
+    /// implicit damping `C`, inverted, times [`MOBILITY_SAFETY`].
     pub m_inv: DMatrix<f64>,
-    /// The diagonal of `C`.
+    /// The diagonal of `C` (damping times the step: kg m^2 or kg).
     pub servo: Vec<f64>,
-    /// Per tracked link, its body Jacobian.
+    /// Per tracked link, its body Jacobian (6 x dofs).
     pub jacobians: Vec<DMatrix<f64>>,
 }
 
-impl Mobility {
-    /// The mobility of `links` (link ids of `multibody`) over the coming
+impl JointSpace {
+    /// The operators of `links` (link ids of `multibody`) over the coming
     /// step; `None` if the multibody's mass matrix cannot be inverted (or has
     /// kinematic links, whose rows rapier removes).
     ///
@@ -71,12 +68,11 @@ impl Mobility {
     /// over `N` substeps of `h` it adds `(N + 1)/(2N) (c + k h) dt` to the
     /// joint's diagonal of `M` (the exact response of `N` backward-Euler
     /// substeps to a constant force, to first order in `c dt / M`).
-    pub fn of(multibody: &Multibody, links: &[usize], step: &Step) -> Option<Mobility> {
+    pub fn of(multibody: &Multibody, links: &[usize], step: &Step) -> Option<JointSpace> {
         let ndofs = multibody.ndofs();
-        let lu = multibody.inv_augmented_mass();
         // rapier keeps M as its LU factors: M = P^-1 L U.
-        let (p, l, u) = lu.clone().unpack();
-        if ndofs == 0 || l.nrows() != ndofs || u.ncols() != ndofs {
+        let (p, l, u) = multibody.inv_augmented_mass().clone().unpack();
+        if !Self::square(ndofs, l.nrows(), u.ncols()) {
             return None;
         }
         let l = DMatrix::<f64>::from_fn(ndofs, ndofs, |r, c| l[(r, c)] as f64);
@@ -119,13 +115,40 @@ impl Mobility {
                 DMatrix::from_fn(6, ndofs, |r, c| j[(r, c)] as f64)
             })
             .collect();
-        let m_inv_jt: Vec<DMatrix<f64>> = jacobians
+        let finite = m_inv.iter().all(|x| x.is_finite())
+            && jacobians.iter().all(|j| j.iter().all(|x| x.is_finite()));
+        finite.then_some(JointSpace {
+            m_inv,
+            servo,
+            jacobians,
+        })
+    }
+
+    /// Whether `multibody`'s mass matrix has a row per degree of freedom
+    /// (the first condition of [`of`](Self::of), checked without computing).
+    pub fn has_shape(multibody: &Multibody) -> bool {
+        let lu = multibody.inv_augmented_mass();
+        Self::square(multibody.ndofs(), lu.l().nrows(), lu.u().ncols())
+    }
+
+    fn square(ndofs: usize, rows: usize, columns: usize) -> bool {
+        ndofs > 0 && rows == ndofs && columns == ndofs
+    }
+
+    /// The mobility among `links` (indices into [`jacobians`](Self::jacobians)):
+    /// `A_ij = J_i (M + C)^-1 J_j^T`, computed for these links only (a
+    /// robot's feet in the sand, not all of its tracked links); `None` if a
+    /// block is not finite.
+    pub fn among(&self, links: &[usize]) -> Option<Mobility> {
+        let ndofs = self.m_inv.nrows();
+        let m_inv_jt: Vec<DMatrix<f64>> = links
             .iter()
-            .map(|j| product(&m_inv, &j.transpose()))
+            .map(|&j| product(&self.m_inv, &self.jacobians[j].transpose()))
             .collect();
         let n = links.len();
         let mut blocks = Vec::with_capacity(n * n);
-        for ji in &jacobians {
+        for &i in links {
+            let ji = &self.jacobians[i];
             for mj in &m_inv_jt {
                 blocks.push(Matrix6::<f64>::from_fn(|r, c| {
                     (0..ndofs).map(|d| ji[(r, d)] * mj[(d, c)]).sum()
@@ -135,31 +158,16 @@ impl Mobility {
         blocks
             .iter()
             .all(|b| b.iter().all(|x| x.is_finite()))
-            .then_some(Mobility {
-                n,
-                blocks,
-                joints: Some(JointSpace {
-                    m_inv,
-                    servo,
-                    jacobians,
-                }),
-            })
+            .then_some(Mobility { n, blocks })
     }
+}
 
-    /// The joint-space operators (`None` for a mobility made of blocks).
-    pub fn joints(&self) -> Option<&JointSpace> {
-        self.joints.as_ref()
-    }
-
+impl Mobility {
     /// A mobility from its blocks (row-major `n x n`), for tests.
     #[cfg(test)]
     pub fn from_blocks(n: usize, blocks: Vec<Matrix6<f64>>) -> Mobility {
         assert_eq!(blocks.len(), n * n);
-        Mobility {
-            n,
-            blocks,
-            joints: None,
-        }
+        Mobility { n, blocks }
     }
 
     /// `A_ij`.

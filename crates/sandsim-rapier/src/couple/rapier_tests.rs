@@ -63,11 +63,13 @@ fn check(c: f32, tolerance: f64, both_steps: bool) {
         .unwrap()
         .multibody;
     let step = Step::new(&world.integration_parameters, Vector::ZERO);
-    let mobility = Mobility::of(
+    let mobility = JointSpace::of(
         world.multibody_joints.get_multibody(m).unwrap(),
         &ids,
         &step,
     )
+    .unwrap()
+    .among(&[0, 1])
     .unwrap();
     let before = [twist(&world, base), twist(&world, leg)];
     // 2 N down and 1 N sideways on the leg, 0.05 N m about x, for one step.

@@ -192,16 +192,27 @@ pub(crate) fn insert(
         .and_then(|i| handles.links[i])
         .or_else(|| handles.links.iter().flatten().next().copied())
         .ok_or_else(|| place.at("urdf", "the robot has no links"))?;
-    let feet = description
-        .feet
-        .iter()
-        .zip(&handles.feet)
-        .map(|(foot, h)| SimFoot {
+    // Feet of one mesh (a hexapod's six legs) share its hull's computation.
+    let mut hulls: Vec<(&sandsim_law::TriMesh, Vec<Point3<f64>>)> = Vec::new();
+    let mut feet = Vec::with_capacity(description.feet.len());
+    for (foot, h) in description.feet.iter().zip(&handles.feet) {
+        let mut hull = Vec::new();
+        for part in &foot.parts {
+            match hulls.iter().find(|(mesh, _)| *mesh == part) {
+                Some((_, known)) => hull.extend_from_slice(known),
+                None => {
+                    let vertices = hull_vertices(part);
+                    hull.extend_from_slice(&vertices);
+                    hulls.push((part, vertices));
+                }
+            }
+        }
+        feet.push(SimFoot {
             link: foot.link.clone(),
             body: h.body,
-            hull: foot.parts.iter().flat_map(hull_vertices).collect(),
-        })
-        .collect();
+            hull,
+        });
+    }
     let links = urdf
         .links
         .iter()
