@@ -14,6 +14,15 @@
 //! The figures are medians over the rounds. Both worlds are also run at one
 //! rapier substep (scene `substeps = 1`, rapier's default being 4), as
 //! ratios to the 4-substep walking rate of the same round.
+//!
+//! A peer in the same run: with `-- --python PATH` (a Python with PyPI's
+//! `mujoco` and `numpy`, e.g. `target/python-peers/bin/python`), each round
+//! also runs `benches/mujoco_hexapod.py`: the same robot in MuJoCo, floating
+//! with its legs turning, walking on a rigid plane, and on sand with the same
+//! law in NumPy applied each step (2 s of gait each), and the walking-on-sand
+//! rate is printed as a ratio to each (medians of the rounds' ratios).
+use std::path::Path;
+use std::process::Command;
 use std::time::Instant;
 
 use sandsim_scene::model::Vec3;
@@ -32,6 +41,32 @@ fn world(in_air: bool, seconds: f64, substeps: u32) -> Scene {
     scene
 }
 
+/// The MuJoCo peer's steps per second in its three worlds (floating, rigid
+/// plane, sand) and its version, from one run of `mujoco_hexapod.py`.
+fn peer(python: &str) -> ([f64; 3], String) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = Command::new(python)
+        .arg(dir.join("benches/mujoco_hexapod.py"))
+        .arg(dir.join("../../robots/hexapod/hexapod.urdf"))
+        .args(["--seconds", "2"])
+        .output()
+        .expect("the peer's Python starts");
+    assert!(
+        out.status.success(),
+        "mujoco_hexapod.py: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the peer prints JSON");
+    let rate = |w: &str| {
+        assert_eq!(json[w]["finite"], serde_json::Value::Bool(true), "{w}");
+        json[w]["steps_per_second"].as_f64().expect("a rate")
+    };
+    (
+        [rate("floating"), rate("rigid"), rate("sand")],
+        json["mujoco"].as_str().unwrap_or("?").to_string(),
+    )
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
@@ -41,6 +76,11 @@ fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` runs it once, quickly.
     let quick = !std::env::args().any(|a| a == "--bench");
     let rounds = if quick { 1 } else { 7 };
+    let args: Vec<String> = std::env::args().collect();
+    let python = args
+        .iter()
+        .position(|a| a == "--python")
+        .and_then(|i| args.get(i + 1).cloned());
     let walk = [world(false, 1.0, 4), world(false, 3.0, 4)];
     let air = [world(true, 1.0, 4), world(true, 3.0, 4)];
     let walk1 = [world(false, 1.0, 1), world(false, 3.0, 1)];
@@ -76,8 +116,19 @@ fn main() {
     let mut ratios = Vec::new();
     let mut walking1 = Vec::new();
     let mut in_air1 = Vec::new();
+    let mut peers: [Vec<f64>; 3] = Default::default();
+    let mut against: [Vec<f64>; 3] = Default::default();
+    let mut version = String::new();
     for _ in 0..rounds {
         let (w, a) = (rate(&walk), rate(&air));
+        if let Some(python) = &python {
+            let (rates, v) = peer(python);
+            version = v;
+            for k in 0..3 {
+                peers[k].push(rates[k]);
+                against[k].push(w / rates[k]);
+            }
+        }
         walking.push(w);
         in_air.push(a);
         ratios.push(a / w);
@@ -109,4 +160,19 @@ fn main() {
         r1 * sw * dt,
         ra1 * sw
     );
+    match python {
+        Some(_) => {
+            let [floating, rigid, sand] = peers.map(median);
+            let [r_floating, r_rigid, r_sand] = against.map(median);
+            println!(
+                "  MuJoCo {version}, the same robot from Python (dt 1 ms): floating, legs turning {floating:.0} steps/s; walking on a rigid plane {rigid:.0}; on sand with the law in NumPy {sand:.0}"
+            );
+            println!(
+                "  sandsim walking on sand / MuJoCo: {r_floating:.3}x floating, {r_rigid:.3}x on a rigid plane, {r_sand:.1}x on sand in NumPy (medians of the rounds' ratios)"
+            );
+        }
+        None => println!(
+            "  (the MuJoCo peer: cargo bench -p sandsim-scene --bench hexapod -- --python PATH, a Python with mujoco and numpy)"
+        ),
+    }
 }
