@@ -7,7 +7,8 @@ they were made (change a number here, run it, commit the result).
 
 - hexapod/c_leg.stl: an RHex C-leg, a half ring swept from the hip (the link
   origin) down to the tip 2 r below it, bulging backwards (-x). Centre-line radius
-  8 cm, 3 cm wide (y), 1.2 cm thick; 250 segments: 2004 facets.
+  8 cm, 5 cm wide (y), 1.2 cm thick; 100 segments: 804 facets (docs/robots.md:
+  against 250 segments the default world's distance differs by 0.2 %).
 - burrower/cone_probe.stl: a 30-degree cone tip (radius 1.5 cm) on a 35 cm
   shaft; the tip at z = -0.35 m, the top face at the link origin; 48-gon.
 - probes/cone_30.stl: the paper's 30-degree cone, height 5 cm, apex at
@@ -53,7 +54,7 @@ def write_stl(path, title, vertices, triangles):
     print(f"{path}: {len(triangles)} facets")
 
 
-def c_leg(radius=0.08, width=0.05, thickness=0.012, segments=250):
+def c_leg(radius=0.08, width=0.05, thickness=0.012, segments=100):
     vertices, triangles = [], []
     # Cross-section corners (radial offset, y), counter-clockwise.
     corners = [(-thickness / 2, -width / 2), (thickness / 2, -width / 2),

@@ -1,4 +1,4 @@
-//! The hexapod of worlds/hexapod.toml (six C-legs of 2004 facets each) walking
+//! The hexapod of worlds/hexapod.toml (six C-legs of 804 facets each) walking
 //! on sand at dt = 1 ms: steps per second and real-time factor on one core,
 //! against the same robot floating in the air with its legs turning (5 m up,
 //! gravity 1e-3 m/s^2: the same free 12-degree-of-freedom multibody and
@@ -11,9 +11,9 @@
 //! runs' times over the difference of their steps, so that building the
 //! world (convex hulls, facet meshes) is not counted. The whole of `sandsim
 //! run`'s stepping is timed (granular forces, controller, rapier, recording).
-//! The figures are medians over the rounds. Both worlds are also run at one
-//! rapier substep (scene `substeps = 1`, rapier's default being 4), as
-//! ratios to the 4-substep walking rate of the same round.
+//! The figures are medians over the rounds. Both worlds are also run at
+//! rapier's default of 4 substeps (the world has `substeps = 1`), as ratios
+//! to the world's walking rate of the same round.
 //!
 //! A peer in the same run: with `-- --python PATH` (a Python with PyPI's
 //! `mujoco` and `numpy`, e.g. `target/python-peers/bin/python`), each round
@@ -28,11 +28,13 @@ use std::time::Instant;
 use sandsim_scene::model::Vec3;
 use sandsim_scene::{Scene, simulate};
 
-fn world(in_air: bool, seconds: f64, substeps: u32) -> Scene {
+fn world(in_air: bool, seconds: f64, substeps: Option<u32>) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
     let mut scene = sandsim_scene::load(&path).unwrap();
     scene.simulation.duration = seconds;
-    scene.simulation.substeps = substeps;
+    if let Some(substeps) = substeps {
+        scene.simulation.substeps = substeps;
+    }
     scene.robots[0].controller.start = 0.0;
     if in_air {
         scene.robots[0].position = Vec3([0.0, 0.0, 5.0]);
@@ -56,7 +58,8 @@ fn peer(python: &str) -> ([f64; 3], String) {
         "mujoco_hexapod.py: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).expect("the peer prints JSON");
+    let json: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("the peer prints JSON");
     let rate = |w: &str| {
         assert_eq!(json[w]["finite"], serde_json::Value::Bool(true), "{w}");
         json[w]["steps_per_second"].as_f64().expect("a rate")
@@ -81,10 +84,10 @@ fn main() {
         .iter()
         .position(|a| a == "--python")
         .and_then(|i| args.get(i + 1).cloned());
-    let walk = [world(false, 1.0, 4), world(false, 3.0, 4)];
-    let air = [world(true, 1.0, 4), world(true, 3.0, 4)];
-    let walk1 = [world(false, 1.0, 1), world(false, 3.0, 1)];
-    let air1 = [world(true, 1.0, 1), world(true, 3.0, 1)];
+    let walk = [world(false, 1.0, None), world(false, 3.0, None)];
+    let air = [world(true, 1.0, None), world(true, 3.0, None)];
+    let walk4 = [world(false, 1.0, Some(4)), world(false, 3.0, Some(4))];
+    let air4 = [world(true, 1.0, Some(4)), world(true, 3.0, Some(4))];
     let facets: usize = {
         let sim = sandsim_scene::Sim::build(&walk[0]).unwrap();
         let feet = sim.robots()[0].feet();
@@ -114,8 +117,8 @@ fn main() {
     let mut walking = Vec::new();
     let mut in_air = Vec::new();
     let mut ratios = Vec::new();
-    let mut walking1 = Vec::new();
-    let mut in_air1 = Vec::new();
+    let mut walking4 = Vec::new();
+    let mut in_air4 = Vec::new();
     let mut peers: [Vec<f64>; 3] = Default::default();
     let mut against: [Vec<f64>; 3] = Default::default();
     let mut version = String::new();
@@ -132,11 +135,11 @@ fn main() {
         walking.push(w);
         in_air.push(a);
         ratios.push(a / w);
-        walking1.push(rate(&walk1) / w);
-        in_air1.push(rate(&air1) / w);
+        walking4.push(rate(&walk4) / w);
+        in_air4.push(rate(&air4) / w);
     }
     let (sw, sa) = (median(walking), median(in_air));
-    let (r1, ra1) = (median(walking1), median(in_air1));
+    let (r4, ra4) = (median(walking4), median(in_air4));
     let dt = walk[0].simulation.timestep;
     println!(
         "hexapod, {facets} foot facets ({} per leg), dt {dt} s, one core:",
@@ -155,10 +158,11 @@ fn main() {
         median(ratios)
     );
     println!(
-        "  at 1 substep (scene `substeps = 1`): walking {:.0} steps/s ({r1:.2}x the 4-substep rate, {:.1}x real time), in the air {:.0} steps/s ({ra1:.2}x)",
-        r1 * sw,
-        r1 * sw * dt,
-        ra1 * sw
+        "  at 4 substeps (rapier's default; the world has {}): walking {:.0} steps/s ({r4:.2}x the world's rate, {:.1}x real time), in the air {:.0} steps/s ({ra4:.2}x)",
+        walk[0].simulation.substeps,
+        r4 * sw,
+        r4 * sw * dt,
+        ra4 * sw
     );
     match python {
         Some(_) => {

@@ -54,9 +54,9 @@ pub use record::{
     BodyRun, BodySummary, FootRun, FootSample, MAX_SAMPLES, REST_SPEED, Recorder, Recording,
     RobotRun, RobotSample, RobotSummary, Sample, Summary, WriteError, file_stem,
 };
-pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, ToleranceChoice};
 /// The plugin's counters, as [`Sim::stats`] returns them.
 pub use sandsim_rapier::PluginStats;
+pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, ToleranceChoice};
 
 /// Builds `scene` and runs it to its duration with a [`Recorder`] (and any
 /// further `observers`, called after it); returns the recording.
