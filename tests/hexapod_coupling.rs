@@ -36,15 +36,15 @@ fn held_together_the_hexapod_converges_faster_and_its_feet_do_not_ring() {
         "distance 1 ms against 0.25 ms: coupled {coupled:.4} / {coupled_fine:.4} m ({e_coupled:.3}), \
          links {alone:.4} / {alone_fine:.4} m ({e_alone:.3}); stance force std {coupled_std:.2} N against {alone_std:.2} N"
     );
-    // Measured at the world's one substep 4.1 % coupled against 5.9 % alone
-    // (3.9 % against 8.8 % at four substeps): the bound 5 % keeps the gain,
-    // and 0.8 of the other's error says which is better.
-    assert!(e_coupled < 0.05, "coupled: {e_coupled}");
+    // Measured at the world's one substep 2.2 % coupled against 5.9 % alone
+    // (3.9 % against 8.8 % at four substeps): the bound 3 % keeps the gain,
+    // and half the other's error says which is better.
+    assert!(e_coupled < 0.03, "coupled: {e_coupled}");
     assert!(
-        e_coupled < 0.8 * e_alone,
+        e_coupled < 0.5 * e_alone,
         "coupled {e_coupled}, alone {e_alone}"
     );
-    // Measured 2.3 N against 16.9 N (the 27 Hz ringing; 2.4 N against 14.2 N
+    // Measured 1.9 N against 16.9 N (the 27 Hz ringing; 2.4 N against 14.2 N
     // at four substeps): below 4 N, and below a third of the other.
     assert!(coupled_std < 4.0, "coupled std {coupled_std} N");
     assert!(

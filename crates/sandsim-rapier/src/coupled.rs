@@ -231,11 +231,9 @@ impl GranularForces {
                 self.reject(group, body, true);
                 continue;
             };
-            // Rapier's multibody integrates a user force a substep late (a
-            // force set before a step of `N` substeps acts over its last
-            // `N - 1` substeps and the next step's first; `couple`'s tests
-            // measure it): left as it is, a shift of `dt / N` in time.
-            // Handing `(N p - p_last)/(N - 1)` to undo it rang on the hexapod.
+            // Rapier's multibody integrates the force within the step (its
+            // generalised velocity carries it at once; its link bodies'
+            // velocities lag a substep, `couple`'s tests).
             let delivered = impulses[i];
             coupling.delivered[*k] = delivered;
             let (force, torque) = halves(&(delivered / step.dt));

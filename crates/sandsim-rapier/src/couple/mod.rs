@@ -27,16 +27,32 @@ use crate::predict::Step;
 const SWEEPS: usize = 100;
 
 /// The factor by which the mobility (and the joint-space inverse mass the
-/// prediction uses) is taken larger than the model gives. The hold is a
-/// feedback through the prediction: with the true mobility `r` times the
-/// model's, a held link's error obeys `z^2 - (2 - 2r) z - (r - 1) = 0` per
-/// step, which swings with a period of two steps once `r > 4/3`. The model
-/// leaves out how rapier's solver treats the servos within its substeps and
-/// that it applies a user force a substep late; taken twice as mobile, a link
-/// is stable while the truth stays within 8/3 of the model (measured: at 1,
-/// 1.5 the quadruped's shanks swing, at 2 every example robot stands still),
-/// at the price of settling at half the error per step instead of at once.
-pub(crate) const MOBILITY_SAFETY: f64 = 2.0;
+/// prediction uses) is taken larger than the model gives, for rapier steps of
+/// `substeps` substeps. The hold is a feedback through the prediction: with
+/// the true mobility `r` times the one used, a held link's error obeys
+/// `z^2 - (2 - 2r) z - (r - 1) = 0` per step, which swings with a period of
+/// two steps once `r > 4/3`, and settles at once for `r = 1`.
+///
+/// At one substep the model is rapier's step itself: the links' twists
+/// (`J q'`, from the generalised velocity) change by `A p` to rounding, with
+/// and without a servo (`rapier_tests`). 1.2 leaves a margin for what that
+/// test does not hold (servo stiffness, rapier's Coriolis-augmented mass
+/// matrix, many links): measured on the hexapod at 1 ms, 1.0 doubles its
+/// feet's force jitter, 1.1 to 1.33 give the same convergence (distance
+/// +3.1 to +3.4 % of the 1/16 ms value, against +5.4 % at 2).
+///
+/// Over several substeps rapier treats the servos within the step in ways
+/// the model leaves out (5-7 % on the test's leg at 4 substeps) and the
+/// quadruped's shanks swing at 1 and 1.5: taken twice as mobile, a link is
+/// stable while the truth stays within 8/3 of the model, at the price of
+/// settling at about half the error per step.
+pub(crate) fn mobility_safety(substeps: f64) -> f64 {
+    if substeps <= 1.0 {
+        1.2
+    } else {
+        2.0
+    }
+}
 
 /// How some of a multibody's tracked links move under impulses on them.
 pub(crate) struct Mobility {
@@ -50,7 +66,7 @@ pub(crate) struct Mobility {
 /// A multibody's joint-space operators over the coming step.
 pub(crate) struct JointSpace {
     /// `(M + C)^-1`: the joint-space mass matrix `M` with the servos'
-    /// implicit damping `C`, inverted, times [`MOBILITY_SAFETY`].
+    /// implicit damping `C`, inverted, times [`mobility_safety`].
     pub m_inv: DMatrix<f64>,
     /// The diagonal of `C` (damping times the step: kg m^2 or kg).
     pub servo: Vec<f64>,
@@ -107,7 +123,7 @@ impl JointSpace {
             .cholesky()
             .map(|c| c.inverse())
             .or_else(|| m.try_inverse())?;
-        m_inv *= MOBILITY_SAFETY;
+        m_inv *= mobility_safety(substeps);
         let jacobians: Vec<DMatrix<f64>> = links
             .iter()
             .map(|&l| {

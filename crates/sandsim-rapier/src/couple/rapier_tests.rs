@@ -1,5 +1,10 @@
 //! The mobility against rapier itself: an impulse on one link of a
 //! multibody changes each link's twist by `A_ij p`.
+//!
+//! A link's twist is read from the multibody's generalised velocity (`J q'`):
+//! after a step, rapier's rigid bodies of a multibody still carry the
+//! velocities of the start of its last substep (one step old at one
+//! substep), while `q'` and the poses are the step's end.
 
 use rapier3d::prelude::*;
 
@@ -53,8 +58,30 @@ fn twist(world: &PhysicsWorld, b: RigidBodyHandle) -> Vector6<f64> {
     Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z).map(|x| x as f64)
 }
 
-fn check(c: f32, tolerance: f64, both_steps: bool) {
+/// The twists (`J q'`) of `links` of multibody `m`, from its generalised velocity.
+fn twists(world: &PhysicsWorld, m: MultibodyIndex, links: &[usize]) -> Vec<Vector6<f64>> {
+    let mb = world.multibody_joints.get_multibody(m).unwrap();
+    let q: Vec<f64> = mb
+        .generalized_velocity()
+        .iter()
+        .map(|&x| x as f64)
+        .collect();
+    links
+        .iter()
+        .map(|&l| {
+            let j = mb.body_jacobian(l);
+            Vector6::from_fn(|r, _| (0..q.len()).map(|c| j[(r, c)] as f64 * q[c]).sum())
+        })
+        .collect()
+}
+
+/// With `substeps` and a hip servo of damping `c` (N m s/rad): each link's
+/// relative error, the change of its twist over the step in which a wrench
+/// acts on the leg against the model's `A p` (safety factor taken out).
+fn errors(c: f32, substeps: usize) -> [f64; 2] {
     let (mut world, base, leg) = world(c);
+    world.integration_parameters.num_solver_iterations = substeps;
+    world.step();
     let link = |b| world.multibody_joints.rigid_body_link(b).unwrap().id;
     let ids = [link(base), link(leg)];
     let m = world
@@ -71,61 +98,66 @@ fn check(c: f32, tolerance: f64, both_steps: bool) {
     .unwrap()
     .among(&[0, 1])
     .unwrap();
-    let before = [twist(&world, base), twist(&world, leg)];
+    let before = twists(&world, m, &ids);
     // 2 N down and 1 N sideways on the leg, 0.05 N m about x, for one step.
-    let force = Vector::new(1.0, 0.0, -2.0);
-    let torque = Vector::new(0.05, 0.0, 0.0);
-    world.bodies[leg].add_force(force, true);
-    world.bodies[leg].add_torque(torque, true);
+    world.bodies[leg].add_force(Vector::new(1.0, 0.0, -2.0), true);
+    world.bodies[leg].add_torque(Vector::new(0.05, 0.0, 0.0), true);
     world.step();
-    let after_one = [twist(&world, base), twist(&world, leg)];
-    world.bodies[leg].reset_forces(true);
-    world.bodies[leg].reset_torques(true);
-    world.step();
-    let dt = 1e-3;
+    let after = twists(&world, m, &ids);
     let p = [
         Vector6::zeros(),
-        Vector6::new(1.0, 0.0, -2.0, 0.05, 0.0, 0.0) * dt,
+        Vector6::new(1.0, 0.0, -2.0, 0.05, 0.0, 0.0) * 1e-3,
     ];
-    for (k, b) in [base, leg].into_iter().enumerate() {
-        // The model's mobility, without the safety factor.
-        let predicted = mobility.response(k, &p) / MOBILITY_SAFETY;
-        // Rapier's multibody applies a user force a substep late: 3/4 of
-        // it in the step it was set for (4 substeps), 1/4 in the next.
-        let first = after_one[k] - before[k];
-        let error = (first - predicted * 0.75).norm() / predicted.norm();
-        assert!(
-            error < tolerance,
-            "link {k}, first step: {first} against 3/4 of {predicted}: {error}"
-        );
-        if both_steps && k == 0 {
-            // The rest arrives in the next step's first substep: along the
-            // predicted response of the base, a quarter of it (measured
-            // 0.25; the leg's own next step carries 0.13 along its
-            // response, the hip's motion turning the rest).
-            let second = twist(&world, b) - after_one[k];
-            let share = second.dot(&predicted) / predicted.norm_squared();
-            assert!(
-                (share - 0.25).abs() < 0.02,
-                "link {k}, second step: {share} of {predicted}"
-            );
-        }
+    let safety = mobility_safety(substeps as f64);
+    [0, 1].map(|k| {
+        let predicted = mobility.response(k, &p) / safety;
+        (after[k] - before[k] - predicted).norm() / predicted.norm()
+    })
+}
+
+#[test]
+fn at_one_substep_the_mobility_is_rapiers_step() {
+    // Without a servo, with a light one and with the hexapod's damping
+    // (0.5 N m s/rad against the leg's ~7e-4 kg m^2 about the hip): rapier's
+    // f32 arithmetic and nothing else (measured 1e-7 on the base, 2e-5 on
+    // the leg; bound 1e-4).
+    for c in [0.0, 0.05, 0.5] {
+        let e = errors(c, 1);
+        assert!(e.iter().all(|&e| e < 1e-4), "c {c}: {e:?}");
     }
 }
 
 #[test]
-fn the_mobility_is_what_rapier_does_without_a_servo() {
-    // Measured: the base 0.5 %, the leg 3.4 % below 3/4 of the predicted
-    // response (the mass matrix rapier keeps is a substep old, and within
-    // the step the velocity increments use its Coriolis-augmented one): 5 %.
-    check(0.0, 0.05, true);
+fn over_four_substeps_the_mobility_is_within_eight_percent() {
+    // Rapier's substeps update the mass matrix and the servos within the
+    // step, which the model does not: measured 1.0 % on the base and 5.3 % on
+    // the leg without a servo, 1.0 % and 7.0 % with the hexapod's damping.
+    for c in [0.0, 0.05, 0.5] {
+        let e = errors(c, 4);
+        assert!(e.iter().all(|&e| e < 0.08), "c {c}: {e:?}");
+    }
 }
 
 #[test]
-fn the_mobility_holds_the_servo_implicit() {
-    // A damper of 0.05 N m s/rad against the leg's ~1e-3 kg m^2 about the
-    // hip: the substeps' exact response against the first-order weight,
-    // a few per cent (3 %). Over the first step only: in the next the
-    // servo also brakes the motion the impulse left.
-    check(0.05, 0.03, false);
+fn rapiers_link_bodies_carry_the_velocity_of_the_last_substeps_start() {
+    // At one substep a link body's velocity after the step is the one before
+    // it (the wrench's effect is in `q'` only): why the coupling reads `q'`.
+    let (mut world, base, leg) = world(0.0);
+    world.integration_parameters.num_solver_iterations = 1;
+    world.step();
+    let m = world
+        .multibody_joints
+        .rigid_body_link(leg)
+        .unwrap()
+        .multibody;
+    let ids = [base, leg].map(|b| world.multibody_joints.rigid_body_link(b).unwrap().id);
+    let read = |world: &PhysicsWorld| [twist(world, base), twist(world, leg)];
+    let (bodies_before, q_before) = (read(&world), twists(&world, m, &ids));
+    world.bodies[leg].add_force(Vector::new(1.0, 0.0, -2.0), true);
+    world.step();
+    let (bodies_after, q_after) = (read(&world), twists(&world, m, &ids));
+    for k in 0..2 {
+        assert_eq!(bodies_after[k], bodies_before[k], "link {k}");
+        assert!((q_after[k] - q_before[k]).norm() > 1e-4, "link {k}");
+    }
 }
