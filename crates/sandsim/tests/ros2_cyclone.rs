@@ -5,6 +5,7 @@
 //! loop). Runs in its own network namespace.
 mod common;
 
+use std::io::{BufRead, BufReader, Read};
 use std::process::{Command, Stdio};
 
 use common::repo;
@@ -23,19 +24,27 @@ fn a_cyclone_dds_peer_hears_the_run_and_drives_a_joint() {
         3.0,
         "domain_id = 0\npublish_rate = 100.0\nreal_time_factor = 1.0",
     );
-    let peer = Command::new(&python)
+    let mut peer = Command::new(&python)
         .arg(repo().join("crates/sandsim/tests/ros2/cyclone_peer.py"))
         .args(["burrower", "probe", "ram", "0.05", "5.0"])
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(500));
+    // The run starts once the peer's readers exist (it says `ready`), not
+    // after a guess at how long Python takes to import Cyclone DDS; then
+    // 200 ms for the two participants to discover each other.
+    let mut stdout = BufReader::new(peer.stdout.take().unwrap());
+    let mut first = String::new();
+    stdout.read_line(&mut first).unwrap();
+    assert_eq!(first.trim(), "ready", "the peer's first line");
+    std::thread::sleep(std::time::Duration::from_millis(200));
     let out = dir.join("out");
     common::sandsim_run(&world, &out, &[]);
-    let heard = peer.wait_with_output().unwrap();
-    assert!(heard.status.success());
-    let heard: serde_json::Value = serde_json::from_slice(&heard.stdout).unwrap();
+    let mut printed = Vec::new();
+    stdout.read_to_end(&mut printed).unwrap();
+    assert!(peer.wait().unwrap().success());
+    let heard: serde_json::Value = serde_json::from_slice(&printed).unwrap();
 
     // /clock: 100 Hz for 3 s, stamps increasing, the last at the end.
     let clock: Vec<i64> = heard["clock"]

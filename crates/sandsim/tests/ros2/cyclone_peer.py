@@ -3,8 +3,10 @@ sandsim's RustDDS: it listens to sandsim's topics and commands one joint.
 
     python cyclone_peer.py NAMESPACE FOOT JOINT TARGET SECONDS
 
-Prints one JSON object: every clock stamp, the wrenches and joint states it
-received (stamp in ns, values), and when it sent its command.
+Prints `ready` on a line of its own once its readers and writer exist (the
+test starts sandsim then: importing Cyclone DDS can take seconds on a busy
+machine), then one JSON object: every clock stamp, the wrenches and joint
+states it received (stamp in ns, values), and when it sent its command.
 """
 import json
 import sys
@@ -86,6 +88,7 @@ def main():
     joints = DataReader(dp, Topic(dp, f"rt/{namespace}/joint_states", JointState), qos=qos)
     commands = DataWriter(dp, Topic(dp, f"rt/{namespace}/joint_commands", JointState), qos=qos)
     out = {"clock": [], "wrench": [], "joints": [], "commanded_at": None}
+    print("ready", flush=True)
     start = time.time()
     while time.time() - start < float(seconds):
         for s in samples(clock):
