@@ -117,3 +117,38 @@ fn rotating_bodies_match_brute_force_quadrature() {
         }
     }
 }
+
+#[test]
+fn faces_turning_in_their_own_plane_match_brute_force_quadrature() {
+    // A cuboid turning about its own y axis, as a C-leg about its hip: its
+    // +-y faces turn in their plane, so their normal speed is the same all
+    // over them (here +-1 mm/s, just either side of the leading line), which
+    // the kernel's bound |n x w| r sees; the other faces sweep through the
+    // sand and are cut by the leading line.
+    let medium = MediumParams::default().validate().unwrap();
+    let k = medium.pressure_gradient();
+    let mesh = TriMesh::cuboid(Vector3::new(0.05, 0.03, 0.02), 1.0).unwrap();
+    let facets = FacetMesh::new(mesh.clone()).unwrap();
+    for (height, vy, wy) in [(0.004, 1e-3, 3.0), (-0.005, -1e-3, -2.0), (0.002, 0.0, 4.0)] {
+        let state = BodyState {
+            world_from_body: pose([0.0, 0.0, height], [0.0, 0.0, 0.0]),
+            linear_velocity: Vector3::new(0.05, vy, -0.04),
+            angular_velocity: Vector3::new(0.0, wy, 0.0),
+        };
+        let e = evaluate(&medium, &facets, &state);
+        let (force, torque) = brute_force(&mesh, &state, k, 0.0, 600);
+        // As above: the midpoint rule's error at the cut sub-triangles.
+        let scale = force.norm();
+        assert!(scale > 0.0);
+        assert!(
+            (e.wrench.force - force).norm() < 1e-4 * scale,
+            "{:?} vs {force:?}",
+            e.wrench.force
+        );
+        assert!(
+            (e.wrench.torque - torque).norm() < 1e-4 * scale * 0.05,
+            "{:?} vs {torque:?}",
+            e.wrench.torque
+        );
+    }
+}
