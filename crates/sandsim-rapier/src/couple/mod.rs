@@ -164,10 +164,16 @@ impl JointSpace {
         let n = links.len();
         let mut blocks = Vec::with_capacity(n * n);
         for &i in links {
-            let ji = &self.jacobians[i];
+            // Rows of J_i as contiguous columns of its transpose (the same
+            // products, summed in the same order, as indexing J_i).
+            let jt = self.jacobians[i].transpose();
             for mj in &m_inv_jt {
+                // Both `ndofs x 6`, column-major.
+                let (jt, mj) = (jt.as_slice(), mj.as_slice());
                 blocks.push(Matrix6::<f64>::from_fn(|r, c| {
-                    (0..ndofs).map(|d| ji[(r, d)] * mj[(d, c)]).sum()
+                    let row = &jt[r * ndofs..(r + 1) * ndofs];
+                    let column = &mj[c * ndofs..(c + 1) * ndofs];
+                    row.iter().zip(column).map(|(a, b)| a * b).sum()
                 }));
             }
         }
