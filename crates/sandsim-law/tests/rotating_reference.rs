@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use nalgebra::{Point3, Vector3};
-use sandsim_law::{evaluate, BodyState, Effect, Effects, FacetMesh, MediumParams, TriMesh};
+use sandsim_law::{evaluate, BodyState, Effect, Effects, FacetMesh, MediumParams, TriMesh, Wrench};
 
 /// Brute-force wrench (force, torque about the body origin), world frame.
 fn brute_force(
@@ -62,6 +62,25 @@ fn brute_force(
     (force, torque)
 }
 
+/// The kernel's wrench `got` against the quadrature's `force` and `torque`.
+fn assert_matches(got: &Wrench, force: &Vector3<f64>, torque: &Vector3<f64>) {
+    // Midpoint rule on 600^2 sub-triangles per facet: the sub-triangles cut by the
+    // surface or the leading line dominate its error, measured at most 2.4e-5
+    // here (1.3e-4 at N = 300); 1e-4 leaves room for that and nothing else.
+    // The torque's bound is the force's times 5 cm, the bodies' size.
+    let scale = force.norm();
+    assert!(
+        (got.force - force).norm() < 1e-4 * scale,
+        "{:?} vs {force:?}",
+        got.force
+    );
+    assert!(
+        (got.torque - torque).norm() < 1e-4 * scale * 0.05,
+        "{:?} vs {torque:?}",
+        got.torque
+    );
+}
+
 #[test]
 fn rotating_bodies_match_brute_force_quadrature() {
     let medium = MediumParams {
@@ -100,20 +119,7 @@ fn rotating_bodies_match_brute_force_quadrature() {
             let e = evaluate(&medium, &facets, &state);
             assert!(e.stats.clipped_facets > 0);
             let (force, torque) = brute_force(mesh, &state, k, c_rho, 600);
-            // Midpoint rule on 600^2 sub-triangles per facet: the sub-triangles cut by the
-            // surface or the leading line dominate its error, measured at most 2.4e-5
-            // here (1.3e-4 at N = 300); 1e-4 leaves room for that and nothing else.
-            let scale = force.norm();
-            assert!(
-                (e.wrench.force - force).norm() < 1e-4 * scale,
-                "{:?} vs {force:?}",
-                e.wrench.force
-            );
-            assert!(
-                (e.wrench.torque - torque).norm() < 1e-4 * scale * 0.05,
-                "{:?} vs {torque:?}",
-                e.wrench.torque
-            );
+            assert_matches(&e.wrench, &force, &torque);
         }
     }
 }
@@ -137,18 +143,7 @@ fn faces_turning_in_their_own_plane_match_brute_force_quadrature() {
         };
         let e = evaluate(&medium, &facets, &state);
         let (force, torque) = brute_force(&mesh, &state, k, 0.0, 600);
-        // As above: the midpoint rule's error at the cut sub-triangles.
-        let scale = force.norm();
-        assert!(scale > 0.0);
-        assert!(
-            (e.wrench.force - force).norm() < 1e-4 * scale,
-            "{:?} vs {force:?}",
-            e.wrench.force
-        );
-        assert!(
-            (e.wrench.torque - torque).norm() < 1e-4 * scale * 0.05,
-            "{:?} vs {torque:?}",
-            e.wrench.torque
-        );
+        assert!(force.norm() > 0.0);
+        assert_matches(&e.wrench, &force, &torque);
     }
 }

@@ -43,8 +43,9 @@ impl Coupling {
     /// generalised impulse), is taken to act again, so that
     /// `q'_free = q' + (M + C)^-1 (f dt - C q')`, and each link's free twist is
     /// `J_i q'_free` (`(M + C)^-1` times the mobility's safety factor, as in
-    /// the solve, so that rest stays the fixed point). The damping is left out of the extrapolation because it
-    /// follows the velocity step by step: extrapolated, a servo that damps a
+    /// the solve, so that rest stays the fixed point). The damping is left
+    /// out of the extrapolation because it follows the velocity step by
+    /// step: extrapolated, a servo that damps a
     /// light link strongly (`C` a third of its inertia or more) makes the
     /// prediction swing with a period of two steps. Without a last step, a
     /// link's free twist is `u + g dt`.

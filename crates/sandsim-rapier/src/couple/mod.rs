@@ -294,12 +294,8 @@ pub(crate) fn solve(mobility: &Mobility, feet: &[Foot], dt: f64) -> Option<Vec<V
     // The sweep's fixed point lowers the kinetic energy of the free motion
     // in practice; so that it does in every case, the impulses are scaled
     // back (by the factor that minimises the energy, never above 1) if they
-    // would raise it. The change is `sum_i u_i . p_i + p . A p / 2` in the
-    // multibody's joint-space metric.
-    let gain: f64 = feet.iter().map(|f| f.free.dot(&impulses[f.link])).sum();
-    let quad: f64 = (0..mobility.len())
-        .map(|i| impulses[i].dot(&mobility.response(i, &impulses)))
-        .sum();
+    // would raise it.
+    let (gain, quad) = energy_terms(mobility, feet, &impulses);
     if gain + 0.5 * quad > 0.0 {
         let scale = if gain < 0.0 && quad > 0.0 {
             (-gain / quad).min(1.0)
@@ -316,14 +312,22 @@ pub(crate) fn solve(mobility: &Mobility, feet: &[Foot], dt: f64) -> Option<Vec<V
         .then_some(impulses)
 }
 
-/// The change of kinetic energy that `impulses` give the free motion of
-/// `feet` (J): `sum_i u_i . p_i + p . A p / 2`.
-#[cfg(test)]
-fn energy_change(mobility: &Mobility, feet: &[Foot], impulses: &[Vector6<f64>]) -> f64 {
+/// The two terms of the change of kinetic energy that `impulses` give the
+/// free motion of `feet`, `sum_i u_i . p_i` and `p . A p` (J, in the
+/// multibody's joint-space metric): the change is the first plus half the
+/// second.
+fn energy_terms(mobility: &Mobility, feet: &[Foot], impulses: &[Vector6<f64>]) -> (f64, f64) {
     let gain: f64 = feet.iter().map(|f| f.free.dot(&impulses[f.link])).sum();
     let quad: f64 = (0..mobility.len())
         .map(|i| impulses[i].dot(&mobility.response(i, impulses)))
         .sum();
+    (gain, quad)
+}
+
+/// The change of kinetic energy that `impulses` give the free motion of `feet`, J.
+#[cfg(test)]
+fn energy_change(mobility: &Mobility, feet: &[Foot], impulses: &[Vector6<f64>]) -> f64 {
+    let (gain, quad) = energy_terms(mobility, feet, impulses);
     gain + 0.5 * quad
 }
 
