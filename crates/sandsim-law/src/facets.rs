@@ -72,6 +72,27 @@ pub(crate) struct Hot {
     /// What the lane loop reads of the data above, [`PACK`] facets per pack
     /// (the last one padded with inert facets: zero area, normal and radius).
     pub packs: Vec<Pack>,
+    /// Per pack, bit j set if facet j is thin: in some direction of its plane
+    /// its corners' spread (`sum_k (g . d_k)^2`, from J) is under half of
+    /// `radius^2`, so the kernel's second-moment bound can settle it where its
+    /// bounding sphere cannot (a C-leg's strips; not a near-equilateral facet).
+    pub pack_thin: Vec<u8>,
+}
+
+/// Whether facet `i` of `hot` is thin (see [`Hot::pack_thin`]).
+fn is_thin(hot: &Hot, i: usize) -> bool {
+    let (area, r) = (hot.area[i], hot.radius[i]);
+    if area <= 0.0 {
+        return false;
+    }
+    // S = 12 J / A = sum_k d_k d_k^T: rank two, its eigenvalues 0 (along the
+    // normal) and the two in-plane spreads l1, l2 with l1 + l2 = tr S and
+    // l1 l2 = the sum of S's 2 x 2 principal minors.
+    let [xx, yy, zz, xy, xz, yz] = hot.j[i].map(|x| 12.0 * x / area);
+    let trace = xx + yy + zz;
+    let minors = xx * yy - xy * xy + xx * zz - xz * xz + yy * zz - yz * yz;
+    let smallest = 0.5 * (trace - (trace * trace - 4.0 * minors).max(0.0).sqrt());
+    smallest < 0.5 * r * r
 }
 
 /// Facets per [`Pack`]: one AVX-512 register, two AVX2 ones.
@@ -343,6 +364,14 @@ impl FacetMesh {
                     }
                 }
                 p
+            })
+            .collect();
+        hot.pack_thin = (0..hot.area.len())
+            .step_by(PACK)
+            .map(|start| {
+                (start..(start + PACK).min(hot.area.len()))
+                    .enumerate()
+                    .fold(0u8, |bits, (j, i)| bits | (u8::from(is_thin(&hot, i)) << j))
             })
             .collect();
         let mut aabb_min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);

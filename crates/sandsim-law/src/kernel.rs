@@ -9,7 +9,9 @@
 //!    wholly above the surface skipped): branch-free classification and
 //!    per-lane accumulators the compiler keeps in vector registers, compiled
 //!    for AVX-512 and AVX2+FMA as well as the baseline and chosen at run time;
-//! 3. `recheck`, for the few facets whose bounding sphere straddles the
+//!    in a pack with a thin facet left unsettled, `settle` tries bounds from
+//!    each facet's second moment of area (a long strip's sphere is loose);
+//! 3. `recheck`, for the few facets whose bounds straddle the
 //!    surface or the leading line: exact tests at the corners, the surface
 //!    clip in closed form, and the general clipper (the `slow` callback) only
 //!    for a facet cut by the leading line.
@@ -220,7 +222,12 @@ fn lanes<const FUSED: bool>(
         // Bit j of slow_bits[k]: facet j of pack k needs the slow path.
         let mut slow_bits = [0u8; PACKS_PER_GROUP];
         let spheres = &h.pack_spheres[g * PACKS_PER_GROUP..];
-        for ((p, bits), sphere) in group.iter().zip(slow_bits.iter_mut()).zip(spheres) {
+        for (k, ((p, bits), sphere)) in group
+            .iter()
+            .zip(slow_bits.iter_mut())
+            .zip(spheres)
+            .enumerate()
+        {
             // A pack wholly above the surface adds exactly nothing.
             let [px, py, pz, pr] = *sphere;
             if h0 - madd::<FUSED>(ux, px, madd::<FUSED>(uy, py, uz * pz)) + pr < 0.0 {
@@ -233,6 +240,7 @@ fn lanes<const FUSED: bool>(
             // First the classification, from the centroids, normals and radii;
             // the second moments are read only for a pack with a fast facet.
             let mut zc = [0.0; PACK];
+            let mut ahead = [0.0; PACK];
             let mut one = [0.0; PACK];
             let mut m = [[0.0; PACK]; 3];
             for j in 0..PACK {
@@ -257,6 +265,7 @@ fn lanes<const FUSED: bool>(
                         ),
                     ),
                 );
+                ahead[j] = sc - thr;
                 let spread = wn * r;
                 let full = zc[j] - r >= 0.0;
                 let emerged = zc[j] + r <= 0.0;
@@ -266,6 +275,17 @@ fn lanes<const FUSED: bool>(
                 one[j] = if full & lead { 1.0 } else { 0.0 };
                 // Padding facets have zero area.
                 sub[j] += if full & (area[j] > 0.0) { 1.0 } else { 0.0 };
+            }
+            let to_bits = |ls: &[bool; PACK]| {
+                ls.iter()
+                    .enumerate()
+                    .fold(0u8, |b, (j, &s)| b | (u8::from(s) << j))
+            };
+            *bits = to_bits(&ls);
+            // The tighter bounds, only where they can settle something.
+            if *bits & h.pack_thin[g * PACKS_PER_GROUP + k] != 0 {
+                settle::<FUSED>(p, f, &zc, &ahead, (&mut ls, &mut one, &mut sub));
+                *bits = to_bits(&ls);
             }
             if one.iter().any(|&o| o != 0.0) {
                 let jm = &p.j;
@@ -297,10 +317,6 @@ fn lanes<const FUSED: bool>(
                     fast[j] += one[j];
                 }
             }
-            *bits = ls
-                .iter()
-                .enumerate()
-                .fold(0u8, |b, (j, &s)| b | (u8::from(s) << j));
         }
         for (k, (&bits, p)) in slow_bits.iter().zip(group).enumerate() {
             let mut bits = bits;
@@ -325,6 +341,66 @@ fn lanes<const FUSED: bool>(
         submerged: total[7] as usize,
         grouped: total[8] as usize,
         clipped: total[9] as usize,
+    }
+}
+
+/// Tighter bounds for the facets of a pack that the radius test left
+/// unsettled (`ls`), computed only for such packs: a linear function `g . d`
+/// of the offset `d` from the centroid has its extremes at the corners `d_k`,
+/// and `max_k (g . d_k)^2` is at most `sum_k (g . d_k)^2 = 12 g^T J g / A`
+/// (J = A/12 sum_k d_k d_k^T for a triangle) and at most `r^2 |g_t|^2`, g_t
+/// the part of g in the facet's plane. The depth's `g` is the surface's up
+/// `u`; the normal speed's is `n x w`. Long thin facets (a C-leg's strips)
+/// and faces turning in their own plane settle here instead of in `recheck`.
+/// A facet settled here wholly submerged and leading is marked in `one`, one
+/// newly known to be wholly submerged counted in `sub`.
+#[inline(always)]
+fn settle<const FUSED: bool>(
+    p: &Pack,
+    f: &LaneFrame,
+    zc: &[f64; PACK],
+    ahead: &[f64; PACK],
+    (ls, one, sub): (&mut [bool; PACK], &mut [f64; PACK], &mut [f64; PACK]),
+) {
+    let [ux, uy, uz] = f.u;
+    let [wx, wy, wz] = f.w;
+    let jm = &p.j;
+    for j in 0..PACK {
+        let (nx, ny, nz) = (p.n[0][j], p.n[1][j], p.n[2][j]);
+        let (area, r) = (p.area[j], p.radius[j]);
+        let (jxx, jyy, jzz, jxy, jxz, jyz) =
+            (jm[0][j], jm[1][j], jm[2][j], jm[3][j], jm[4][j], jm[5][j]);
+        // 12 g^T J g, for g = u and g = n x w.
+        let quad = |gx: f64, gy: f64, gz: f64| {
+            let diag = madd::<FUSED>(jxx * gx, gx, madd::<FUSED>(jyy * gy, gy, jzz * gz * gz));
+            let off = madd::<FUSED>(jxy * gx, gy, madd::<FUSED>(jxz * gx, gz, jyz * gy * gz));
+            12.0 * madd::<FUSED>(2.0, off, diag)
+        };
+        let un = madd::<FUSED>(ux, nx, madd::<FUSED>(uy, ny, uz * nz));
+        let (gx, gy, gz) = (
+            madd::<FUSED>(ny, wz, -(nz * wy)),
+            madd::<FUSED>(nz, wx, -(nx * wz)),
+            madd::<FUSED>(nx, wy, -(ny * wx)),
+        );
+        let gg = madd::<FUSED>(gx, gx, madd::<FUSED>(gy, gy, gz * gz));
+        // A times the squared bounds (no division: padding facets have A = 0).
+        let r2a = r * r * area;
+        let depth_bound = quad(ux, uy, uz).min(r2a * (1.0 - un * un).max(0.0));
+        let speed_bound = quad(gx, gy, gz).min(r2a * gg);
+        let (z, s) = (zc[j], ahead[j]);
+        let full = (z >= 0.0) & (z * z * area >= depth_bound);
+        let emerged = (z <= 0.0) & (z * z * area >= depth_bound);
+        let lead = (s > 0.0) & (s * s * area > speed_bound);
+        let trail = (s <= 0.0) & (s * s * area >= speed_bound);
+        let settled = ls[j] & (emerged | (full & (lead | trail)));
+        let was_full = z - r >= 0.0;
+        one[j] = if settled & full & lead { 1.0 } else { one[j] };
+        sub[j] += if settled & full & !was_full & (area > 0.0) {
+            1.0
+        } else {
+            0.0
+        };
+        ls[j] &= !settled;
     }
 }
 
@@ -459,3 +535,7 @@ fn recheck(
         total[6] += 1.0;
     }
 }
+
+#[cfg(test)]
+#[path = "kernel_settle_tests.rs"]
+mod settle_tests;
