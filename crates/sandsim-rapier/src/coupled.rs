@@ -112,7 +112,7 @@ impl Coupling {
                         change.len(),
                         change.iter().zip(&joints.servo).map(|(d, c)| d * c),
                     );
-                    Some(&velocity + &change - &joints.m_inv * (damped + &mem.impulse))
+                    Some(&velocity + &change - joints.velocity_change(&(damped + &mem.impulse)))
                 }
                 _ => None,
             };
@@ -125,7 +125,7 @@ impl Coupling {
                     let w = vector_from_rapier(body.angvel());
                     let free = match (&free_velocity, &joints) {
                         (Some(q), Some(joints)) => {
-                            let u = &joints.jacobians[k] * q;
+                            let u = joints.jacobians_t[k].tr_mul(q);
                             Vector6::from_fn(|r, _| u[r])
                         }
                         _ => {
@@ -189,8 +189,8 @@ impl GranularForces {
             let mut impulse = DVector::zeros(coupling.velocity.len());
             // Without operators no link was in the sand: no impulse.
             if let Some(joints) = &coupling.joints {
-                for (j, p) in joints.jacobians.iter().zip(&coupling.delivered) {
-                    impulse += j.transpose() * DVector::from_column_slice(p.as_slice());
+                for (jt, p) in joints.jacobians_t.iter().zip(&coupling.delivered) {
+                    impulse += jt * DVector::from_column_slice(p.as_slice());
                 }
             }
             Some(JointMemory {

@@ -17,7 +17,7 @@
 //! 6x6 effective inertia `A_ii^-1`. Each block step lowers the multibody's
 //! kinetic energy, so the sweep never adds energy to the free motion.
 
-use nalgebra::{DMatrix, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 use rapier3d::prelude::{MotorModel, Multibody};
 
 use crate::predict::Step;
@@ -65,19 +65,21 @@ pub(crate) struct Mobility {
 
 /// A multibody's joint-space operators over the coming step.
 pub(crate) struct JointSpace {
-    /// `(M + C)^-1`: the joint-space mass matrix `M` with the servos'
-    /// implicit damping `C`, inverted, times [`mobility_safety`].
-    pub m_inv: DMatrix<f64>,
+    /// The lower Cholesky factor `L` of `M + C = L L^T`: the joint-space mass
+    /// matrix `M` with the servos' implicit damping `C`.
+    factor: DMatrix<f64>,
+    /// [`mobility_safety`] for the step's substeps.
+    safety: f64,
     /// The diagonal of `C` (damping times the step: kg m^2 or kg).
     pub servo: Vec<f64>,
-    /// Per tracked link, its body Jacobian (6 x dofs).
-    pub jacobians: Vec<DMatrix<f64>>,
+    /// Per tracked link, the transpose of its body Jacobian (dofs x 6).
+    pub jacobians_t: Vec<DMatrix<f64>>,
 }
 
 impl JointSpace {
     /// The operators of `links` (link ids of `multibody`) over the coming
-    /// step; `None` if the multibody's mass matrix cannot be inverted (or has
-    /// kinematic links, whose rows rapier removes).
+    /// step; `None` if the multibody's mass matrix is not positive definite
+    /// (or has kinematic links, whose rows rapier removes).
     ///
     /// A force-based servo with stiffness `k` and damping `c` resists a change
     /// of its joint's velocity within the step as an implicit damper does:
@@ -118,25 +120,21 @@ impl JointSpace {
         for (i, d) in servo.iter().enumerate() {
             m[(i, i)] += d;
         }
-        let mut m_inv = m
-            .clone()
-            .cholesky()
-            .map(|c| c.inverse())
-            .or_else(|| m.try_inverse())?;
-        m_inv *= mobility_safety(substeps);
-        let jacobians: Vec<DMatrix<f64>> = links
+        let factor = m.cholesky()?.unpack();
+        let jacobians_t: Vec<DMatrix<f64>> = links
             .iter()
             .map(|&l| {
                 let j = multibody.body_jacobian(l);
-                DMatrix::from_fn(6, ndofs, |r, c| j[(r, c)] as f64)
+                DMatrix::from_fn(ndofs, 6, |r, c| j[(c, r)] as f64)
             })
             .collect();
-        let finite = m_inv.iter().all(|x| x.is_finite())
-            && jacobians.iter().all(|j| j.iter().all(|x| x.is_finite()));
+        let finite = factor.iter().all(|x| x.is_finite())
+            && jacobians_t.iter().all(|j| j.iter().all(|x| x.is_finite()));
         finite.then_some(JointSpace {
-            m_inv,
+            factor,
+            safety: mobility_safety(substeps),
             servo,
-            jacobians,
+            jacobians_t,
         })
     }
 
@@ -151,30 +149,59 @@ impl JointSpace {
         ndofs > 0 && rows == ndofs && columns == ndofs
     }
 
-    /// The mobility among `links` (indices into [`jacobians`](Self::jacobians)):
-    /// `A_ij = J_i (M + C)^-1 J_j^T`, computed for these links only (a
-    /// robot's feet in the sand, not all of its tracked links); `None` if a
+    /// `(M + C)^-1 x` times [`mobility_safety`]: the change of the
+    /// generalised velocity that the generalised impulse `x` gives.
+    pub fn velocity_change(&self, x: &DVector<f64>) -> DVector<f64> {
+        let mut y = x.clone();
+        let l = &self.factor;
+        let n = l.nrows();
+        // L y' = x, then L^T y = y'.
+        for i in 0..n {
+            let s: f64 = (0..i).map(|k| l[(i, k)] * y[k]).sum();
+            y[i] = (y[i] - s) / l[(i, i)];
+        }
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|k| l[(k, i)] * y[k]).sum();
+            y[i] = (y[i] - s) / l[(i, i)];
+        }
+        y * self.safety
+    }
+
+    /// The mobility among `links` (indices into [`jacobians_t`](Self::jacobians_t)):
+    /// `A_ij = J_i (M + C)^-1 J_j^T = Y_i^T Y_j` with `Y_j = L^-1 J_j^T`,
+    /// computed for these links only (a robot's feet in the sand, not all of
+    /// its tracked links) and for `i <= j` (`A_ji = A_ij^T`); `None` if a
     /// block is not finite.
     pub fn among(&self, links: &[usize]) -> Option<Mobility> {
-        let ndofs = self.m_inv.nrows();
-        let m_inv_jt: Vec<DMatrix<f64>> = links
+        let l = &self.factor;
+        let ndofs = l.nrows();
+        let ys: Vec<DMatrix<f64>> = links
             .iter()
-            .map(|&j| product(&self.m_inv, &self.jacobians[j].transpose()))
+            .map(|&j| {
+                let mut y = self.jacobians_t[j].clone();
+                for c in 0..6 {
+                    let column = &mut y.as_mut_slice()[c * ndofs..(c + 1) * ndofs];
+                    for i in 0..ndofs {
+                        let s: f64 = (0..i).map(|k| l[(i, k)] * column[k]).sum();
+                        column[i] = (column[i] - s) / l[(i, i)];
+                    }
+                }
+                y
+            })
             .collect();
         let n = links.len();
-        let mut blocks = Vec::with_capacity(n * n);
-        for &i in links {
-            // Rows of J_i as contiguous columns of its transpose (the same
-            // products, summed in the same order, as indexing J_i).
-            let jt = self.jacobians[i].transpose();
-            for mj in &m_inv_jt {
-                // Both `ndofs x 6`, column-major.
-                let (jt, mj) = (jt.as_slice(), mj.as_slice());
-                blocks.push(Matrix6::<f64>::from_fn(|r, c| {
-                    let row = &jt[r * ndofs..(r + 1) * ndofs];
-                    let column = &mj[c * ndofs..(c + 1) * ndofs];
-                    row.iter().zip(column).map(|(a, b)| a * b).sum()
-                }));
+        let mut blocks = vec![Matrix6::zeros(); n * n];
+        for a in 0..n {
+            for b in a..n {
+                // Both `ndofs x 6`, column-major: column r is contiguous.
+                let (ya, yb) = (ys[a].as_slice(), ys[b].as_slice());
+                let block = Matrix6::<f64>::from_fn(|r, c| {
+                    let row = &ya[r * ndofs..(r + 1) * ndofs];
+                    let column = &yb[c * ndofs..(c + 1) * ndofs];
+                    row.iter().zip(column).map(|(x, y)| x * y).sum::<f64>() * self.safety
+                });
+                blocks[b * n + a] = block.transpose();
+                blocks[a * n + b] = block;
             }
         }
         blocks
