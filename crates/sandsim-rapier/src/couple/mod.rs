@@ -175,31 +175,37 @@ impl JointSpace {
     pub fn among(&self, links: &[usize]) -> Option<Mobility> {
         let l = &self.factor;
         let ndofs = l.nrows();
-        let ys: Vec<DMatrix<f64>> = links
+        // Y_j by rows (a row of six per degree of freedom): the forward
+        // substitution for all six columns at once.
+        let ys: Vec<Vec<Vector6<f64>>> = links
             .iter()
             .map(|&j| {
-                let mut y = self.jacobians_t[j].clone();
-                for c in 0..6 {
-                    let column = &mut y.as_mut_slice()[c * ndofs..(c + 1) * ndofs];
-                    for i in 0..ndofs {
-                        let s: f64 = (0..i).map(|k| l[(i, k)] * column[k]).sum();
-                        column[i] = (column[i] - s) / l[(i, i)];
+                let jt = &self.jacobians_t[j];
+                let mut rows: Vec<Vector6<f64>> = Vec::with_capacity(ndofs);
+                for i in 0..ndofs {
+                    let mut y = Vector6::from_fn(|c, _| jt[(i, c)]);
+                    for (k, row) in rows.iter().enumerate() {
+                        y.axpy(-l[(i, k)], row, 1.0);
                     }
+                    rows.push(y / l[(i, i)]);
                 }
-                y
+                rows
             })
             .collect();
         let n = links.len();
         let mut blocks = vec![Matrix6::zeros(); n * n];
         for a in 0..n {
             for b in a..n {
-                // Both `ndofs x 6`, column-major: column r is contiguous.
-                let (ya, yb) = (ys[a].as_slice(), ys[b].as_slice());
-                let block = Matrix6::<f64>::from_fn(|r, c| {
-                    let row = &ya[r * ndofs..(r + 1) * ndofs];
-                    let column = &yb[c * ndofs..(c + 1) * ndofs];
-                    row.iter().zip(column).map(|(x, y)| x * y).sum::<f64>() * self.safety
-                });
+                // A_ab = sum over rows k of y_ak y_bk^T (exactly symmetric for a = b).
+                let mut sum = [[0.0; 6]; 6];
+                for (ya, yb) in ys[a].iter().zip(&ys[b]) {
+                    for (column, y) in sum.iter_mut().zip(yb.iter()) {
+                        for (x, r) in column.iter_mut().zip(ya.iter()) {
+                            *x += r * y;
+                        }
+                    }
+                }
+                let block = Matrix6::from_fn(|r, c| sum[c][r] * self.safety);
                 blocks[b * n + a] = block.transpose();
                 blocks[a * n + b] = block;
             }
