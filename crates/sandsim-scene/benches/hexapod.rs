@@ -16,7 +16,8 @@
 //! to the world's walking rate of the same round.
 //!
 //! A peer in the same run: with `-- --python PATH` (a Python with PyPI's
-//! `mujoco` and `numpy`, e.g. `target/python-peers/bin/python`), each round
+//! `mujoco` and `numpy`, e.g. `target/python-peers/bin/python`, a relative
+//! path taken from the workspace's root), each round
 //! also runs `benches/mujoco_hexapod.py`: the same robot in MuJoCo, floating
 //! with its legs turning, walking on a rigid plane, and on sand with the same
 //! law in NumPy applied each step (2 s of gait each), and the walking-on-sand
@@ -47,7 +48,13 @@ fn world(in_air: bool, seconds: f64, substeps: Option<u32>) -> Scene {
 /// plane, sand) and its version, from one run of `mujoco_hexapod.py`.
 fn peer(python: &str) -> ([f64; 3], String) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let out = Command::new(python)
+    // cargo runs a bench in its package's folder: a relative path (with a
+    // folder in it; a bare name is looked up on PATH) is the workspace's.
+    let python = match Path::new(python) {
+        p if p.is_relative() && p.components().count() > 1 => dir.join("../..").join(p),
+        p => p.to_path_buf(),
+    };
+    let out = Command::new(&python)
         .arg(dir.join("benches/mujoco_hexapod.py"))
         .arg(dir.join("../../robots/hexapod/hexapod.urdf"))
         .args(["--seconds", "2"])
