@@ -258,17 +258,28 @@ impl Actuators {
             let Some(link) = multibody.link_mut(link_id) else {
                 continue;
             };
+            let (position, velocity) = (position as f32, velocity as f32);
+            let (stiffness, damping) = (gains.stiffness as f32, gains.damping as f32);
+            let motor = &link.joint.data.motors[axis as usize];
+            let changed = motor.target_pos != position
+                || motor.target_vel != velocity
+                || motor.stiffness != stiffness
+                || motor.damping != damping
+                || motor.max_force != max_force
+                || motor.model != MotorModel::ForceBased;
+            let body = link.rigid_body_handle();
             link.joint
                 .data
                 .set_motor_model(axis, MotorModel::ForceBased)
-                .set_motor(
-                    axis,
-                    position as f32,
-                    velocity as f32,
-                    gains.stiffness as f32,
-                    gains.damping as f32,
-                )
+                .set_motor(axis, position, velocity, stiffness, damping)
                 .set_motor_max_force(axis, max_force);
+            // rapier lets a robot at rest for 0.5 s fall asleep, and a new
+            // motor target does not wake it: a gait starting later would
+            // never move it. A changed servo wakes its multibody (one that
+            // holds a fixed target may sleep).
+            if changed {
+                world.wake_up(body, true);
+            }
         }
     }
 
