@@ -238,7 +238,8 @@ fn lanes<const FUSED: bool>(
             let (nx, ny, nz) = (&p.n[0], &p.n[1], &p.n[2]);
             let (area, rad) = (&p.area, &p.radius);
             // First the classification, from the centroids, normals and radii;
-            // the second moments are read only for a pack with a fast facet.
+            // the second moments are read only for a pack with a fast facet
+            // (or, by `settle`, an unsettled thin one).
             let mut zc = [0.0; PACK];
             let mut ahead = [0.0; PACK];
             let mut one = [0.0; PACK];
@@ -344,6 +345,12 @@ fn lanes<const FUSED: bool>(
     }
 }
 
+/// A bound on the rounding of `12 g^T J g` per unit `|g|^2`, in units of
+/// `tr J`: twelve times the form's few products and sums, each off by at most
+/// 2^-53 of the largest term, |J_ab| <= tr J for J positive semi-definite,
+/// with a factor of 8 to spare.
+const ROUNDING: f64 = 12.0 * 8.0 * 9.0 * f64::EPSILON;
+
 /// Tighter bounds for the facets of a pack that the radius test left
 /// unsettled (`ls`), computed only for such packs: a linear function `g . d`
 /// of the offset `d` from the centroid has its extremes at the corners `d_k`,
@@ -351,7 +358,8 @@ fn lanes<const FUSED: bool>(
 /// (J = A/12 sum_k d_k d_k^T for a triangle) and at most `r^2 |g_t|^2`, g_t
 /// the part of g in the facet's plane. The depth's `g` is the surface's up
 /// `u`; the normal speed's is `n x w`. Long thin facets (a C-leg's strips)
-/// and faces turning in their own plane settle here instead of in `recheck`.
+/// and, in packs with such a strip, faces turning in their own plane settle
+/// here instead of in `recheck`.
 /// A facet settled here wholly submerged and leading is marked in `one`, one
 /// newly known to be wholly submerged counted in `sub`.
 #[inline(always)]
@@ -376,7 +384,17 @@ fn settle<const FUSED: bool>(
             let off = madd::<FUSED>(jxy * gx, gy, madd::<FUSED>(jxz * gx, gz, jyz * gy * gz));
             12.0 * madd::<FUSED>(2.0, off, diag)
         };
-        let un = madd::<FUSED>(ux, nx, madd::<FUSED>(uy, ny, uz * nz));
+        // |u x n|^2, u's part in the facet's plane (formed as a cross
+        // product: 1 - (u . n)^2 loses it for a facet lying nearly flat).
+        let (ax, ay, az) = (
+            madd::<FUSED>(uy, nz, -(uz * ny)),
+            madd::<FUSED>(uz, nx, -(ux * nz)),
+            madd::<FUSED>(ux, ny, -(uy * nx)),
+        );
+        let in_plane = madd::<FUSED>(ax, ax, madd::<FUSED>(ay, ay, az * az));
+        // The quadratic forms' rounding, per |g|^2: J's in-plane entries
+        // cancel where g is nearly along the normal.
+        let slack = ROUNDING * (jxx + jyy + jzz);
         let (gx, gy, gz) = (
             madd::<FUSED>(ny, wz, -(nz * wy)),
             madd::<FUSED>(nz, wx, -(nx * wz)),
@@ -385,11 +403,12 @@ fn settle<const FUSED: bool>(
         let gg = madd::<FUSED>(gx, gx, madd::<FUSED>(gy, gy, gz * gz));
         // A times the squared bounds (no division: padding facets have A = 0).
         let r2a = r * r * area;
-        let depth_bound = quad(ux, uy, uz).min(r2a * (1.0 - un * un).max(0.0));
-        let speed_bound = quad(gx, gy, gz).min(r2a * gg);
+        let depth_bound = (quad(ux, uy, uz) + slack).min(r2a * in_plane);
+        let speed_bound = (quad(gx, gy, gz) + slack * gg).min(r2a * gg);
         let (z, s) = (zc[j], ahead[j]);
-        let full = (z >= 0.0) & (z * z * area >= depth_bound);
+        // A flat facet exactly at the surface is above it (as in `recheck`).
         let emerged = (z <= 0.0) & (z * z * area >= depth_bound);
+        let full = !emerged & (z >= 0.0) & (z * z * area >= depth_bound);
         let lead = (s > 0.0) & (s * s * area > speed_bound);
         let trail = (s <= 0.0) & (s * s * area >= speed_bound);
         let settled = ls[j] & (emerged | (full & (lead | trail)));

@@ -26,7 +26,7 @@ fn corners_say(facets: &FacetMesh, f: &LaneFrame, i: usize, slack: f64) -> [bool
 /// Runs the lanes' radius test and then `settle` on every pack; returns,
 /// per facet, (left by the radius test, left by settle, settled as wholly
 /// submerged and leading, counted as newly submerged).
-fn classify(facets: &FacetMesh, f: &LaneFrame) -> Vec<(bool, bool, bool, bool)> {
+fn classify<const FUSED: bool>(facets: &FacetMesh, f: &LaneFrame) -> Vec<(bool, bool, bool, bool)> {
     let mut out = Vec::new();
     for p in &facets.hot.packs {
         let mut zc = [0.0; PACK];
@@ -46,7 +46,7 @@ fn classify(facets: &FacetMesh, f: &LaneFrame) -> Vec<(bool, bool, bool, bool)> 
         }
         let before = ls;
         let mut sub = [0.0; PACK];
-        settle::<false>(p, f, &zc, &ahead, (&mut ls, &mut one, &mut sub));
+        settle::<FUSED>(p, f, &zc, &ahead, (&mut ls, &mut one, &mut sub));
         for j in 0..PACK {
             out.push((before[j], ls[j], one[j] != 0.0, sub[j] != 0.0));
         }
@@ -106,14 +106,69 @@ proptest! {
         );
         // A few ulp of 0.1 m and of 10 rad/s x 0.1 m (see corners_say).
         let slack = 1e-14;
-        for (i, &(radius_left, left, lead, newly_sub)) in classify(&facets, &f).iter().enumerate() {
-            let [sub, above, leading, trailing] = corners_say(&facets, &f, i, slack);
-            if radius_left && !left {
-                prop_assert!(above || (sub && (leading || trailing)), "facet {i} settled wrongly");
-                prop_assert_eq!(lead, sub && !above && leading && !trailing, "facet {}", i);
-                prop_assert!(!newly_sub || sub, "facet {} counted submerged", i);
-            } else {
-                prop_assert!(!lead && !newly_sub, "facet {} changed though not settled here", i);
+        prop_assert_eq!(agree::<false>(&facets, &f, slack), None);
+        prop_assert_eq!(agree::<true>(&facets, &f, slack), None);
+    }
+}
+
+/// The first facet that `settle` (its `FUSED` variant) settles against its
+/// corners' word, if any.
+fn agree<const FUSED: bool>(facets: &FacetMesh, f: &LaneFrame, slack: f64) -> Option<String> {
+    for (i, &(radius_left, left, lead, newly_sub)) in
+        classify::<FUSED>(facets, f).iter().enumerate()
+    {
+        let [sub, above, leading, trailing] = corners_say(facets, f, i, slack);
+        // Corners within `slack` of a boundary allow either side; a facet
+        // plainly submerged and leading must be summed.
+        let wrong = if radius_left && !left {
+            !(above || (sub && (leading || trailing)))
+                || (lead && !(sub && leading))
+                || (!lead && sub && leading && !above && !trailing)
+                || (newly_sub && !sub)
+        } else {
+            lead || newly_sub
+        };
+        if wrong {
+            return Some(format!(
+                "facet {i}: settle {lead} {newly_sub}, corners {sub} {above} {leading} {trailing}"
+            ));
+        }
+    }
+    None
+}
+
+/// Facets lying all but flat at the surface: a cap of the strip ring (thin
+/// fan triangles) and a cuboid's face, tilted by 0 to 1e-6 rad, their plane
+/// within a nanometre of the surface. The in-plane part of the surface's up
+/// and the second-moment form both vanish there; settle's bounds must still
+/// hold (they once missed by 1e-9 m, from `1 - (u . n)^2`).
+#[test]
+fn flat_facets_at_the_surface_agree_with_their_corners() {
+    let ring = strip_ring();
+    let cuboid =
+        FacetMesh::new(TriMesh::cuboid(Vector3::new(0.1, 0.02, 0.05), 0.01).expect("cuboid"))
+            .expect("mesh");
+    // The ring's cap at z = -0.025 and the cuboid's bottom face at z = -0.025.
+    for facets in [&ring, &cuboid] {
+        for tilt in [0.0, 1e-12, 1e-10, 1e-8, 1e-6] {
+            for offset in [-1e-9, -1e-12, 0.0, 1e-12, 1e-9] {
+                let rotation = Rotation3::from_euler_angles(tilt, 0.5 * tilt, 0.0);
+                let u = rotation.inverse() * Vector3::z();
+                // The plane's depth `offset` (m) at the face's centre.
+                let h0 = u.dot(&Vector3::new(0.0, 0.0, -0.025)) + offset;
+                let f = frame(
+                    rotation,
+                    h0,
+                    Vector3::new(0.0, 0.0, -0.1),
+                    Vector3::new(0.3, 0.0, 0.0),
+                );
+                // A few ulp of the bodies' 5 cm (see corners_say).
+                for found in [
+                    agree::<false>(facets, &f, 1e-16),
+                    agree::<true>(facets, &f, 1e-16),
+                ] {
+                    assert_eq!(found, None, "tilt {tilt}, offset {offset}");
+                }
             }
         }
     }
@@ -134,15 +189,17 @@ fn turning_strips_leave_little_more_than_the_cut_ones() {
         Vector3::new(0.25, 0.0, -0.05),
         Vector3::new(0.0, std::f64::consts::TAU, 0.0),
     );
-    let classes = classify(&facets, &f);
+    let classes = classify::<false>(&facets, &f);
     let radius_left = classes.iter().filter(|c| c.0).count();
     let left = classes.iter().filter(|c| c.1).count();
-    let cut = (0..facets.len())
-        .filter(|&i| {
-            let [sub, above, leading, trailing] = corners_say(&facets, &f, i, 0.0);
-            !(above || (sub && (leading || trailing)))
-        })
-        .count();
+    let is_cut = |i: usize| {
+        let [sub, above, leading, trailing] = corners_say(&facets, &f, i, 0.0);
+        !(above || (sub && (leading || trailing)))
+    };
+    let cut = (0..facets.len()).filter(|&i| is_cut(i)).count();
+    for (i, c) in classes.iter().enumerate() {
+        assert!(c.1 || !is_cut(i), "facet {i} is cut but was settled");
+    }
     // Measured: 324 left by the radius test, 98 by settle, 84 cut, of 400.
     assert!(cut > 50, "the case cuts {cut} facets");
     assert!(
@@ -169,9 +226,40 @@ fn thin_facets_are_the_strips() {
     };
     let ring = strip_ring();
     // The 200 side strips (two triangles per segment of 100), and the caps'
-    // fan triangles (2 x 100, thin too: 3.1 degrees wide).
+    // fan triangles (2 x 100, thin too: 3.6 degrees wide).
     assert_eq!(thin(&ring), ring.len(), "{} of {}", thin(&ring), ring.len());
     let cube = FacetMesh::new(TriMesh::cuboid(Vector3::new(0.1, 0.1, 0.1), 0.01).expect("cube"))
         .expect("mesh");
     assert_eq!(thin(&cube), 0);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100))]
+
+    /// In the lane loop, settle changes where a facet is summed, never what:
+    /// the wrench and every counter equal those with no facet marked thin.
+    #[test]
+    fn the_lane_loop_gives_the_same_wrench_with_and_without_settle(
+        rpy in prop::array::uniform3(-3.2f64..3.2),
+        depth in -0.1f64..0.1,
+        v in prop::array::uniform3(-1.0f64..1.0),
+        w in prop::array::uniform3(-10.0f64..10.0),
+    ) {
+        let facets = strip_ring();
+        let mut plain = facets.clone();
+        plain.hot.pack_thin.iter_mut().for_each(|b| *b = 0);
+        let state = crate::BodyState {
+            world_from_body: nalgebra::Isometry3::new(Vector3::new(0.0, 0.0, depth), Vector3::from(rpy)),
+            linear_velocity: Vector3::from(v),
+            angular_velocity: Vector3::from(w),
+        };
+        let medium = crate::Medium::default();
+        let (with, without) = (crate::evaluate(&medium, &facets, &state), crate::evaluate(&medium, &plain, &state));
+        prop_assert_eq!(with.stats, without.stats);
+        // The same facets summed, some in the lanes (fused multiply-adds)
+        // instead of recheck: rounding, 1e-12 of the largest term.
+        let scale = 1e-12 * (1.0 + with.wrench.force.norm());
+        prop_assert!((with.wrench.force - without.wrench.force).norm() <= scale);
+        prop_assert!((with.wrench.torque - without.wrench.torque).norm() <= scale);
+    }
 }

@@ -112,7 +112,9 @@ impl Coupling {
                         change.len(),
                         change.iter().zip(&joints.servo).map(|(d, c)| d * c),
                     );
-                    Some(&velocity + &change - joints.velocity_change(&(damped + &mem.impulse)))
+                    joints
+                        .velocity_change(&(damped + &mem.impulse))
+                        .map(|dv| &velocity + &change - dv)
                 }
                 _ => None,
             };

@@ -26,8 +26,8 @@ use crate::predict::Step;
 /// (the sweep stops once no impulse changes by more than 1e-12 of the largest).
 const SWEEPS: usize = 100;
 
-/// The factor by which the mobility (and the joint-space inverse mass the
-/// prediction uses) is taken larger than the model gives, for rapier steps of
+/// The factor by which the mobility (and the velocity change the prediction
+/// uses, `JointSpace::velocity_change`) is taken larger than the model gives, for rapier steps of
 /// `substeps` substeps. The hold is a feedback through the prediction: with
 /// the true mobility `r` times the one used, a held link's error obeys
 /// `z^2 - (2 - 2r) z - (r - 1) = 0` per step, which swings with a period of
@@ -78,8 +78,9 @@ pub(crate) struct JointSpace {
 
 impl JointSpace {
     /// The operators of `links` (link ids of `multibody`) over the coming
-    /// step; `None` if the multibody's mass matrix is not positive definite
-    /// (or has kinematic links, whose rows rapier removes).
+    /// step; `None` if `M + C` is not positive definite, if the multibody has
+    /// kinematic links (whose rows rapier removes) or if a Jacobian is not
+    /// finite.
     ///
     /// A force-based servo with stiffness `k` and damping `c` resists a change
     /// of its joint's velocity within the step as an implicit damper does:
@@ -150,21 +151,14 @@ impl JointSpace {
     }
 
     /// `(M + C)^-1 x` times [`mobility_safety`]: the change of the
-    /// generalised velocity that the generalised impulse `x` gives.
-    pub fn velocity_change(&self, x: &DVector<f64>) -> DVector<f64> {
+    /// generalised velocity that the generalised impulse `x` gives (two
+    /// triangular solves with the factor); `None` if it is not finite.
+    pub fn velocity_change(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
         let mut y = x.clone();
-        let l = &self.factor;
-        let n = l.nrows();
-        // L y' = x, then L^T y = y'.
-        for i in 0..n {
-            let s: f64 = (0..i).map(|k| l[(i, k)] * y[k]).sum();
-            y[i] = (y[i] - s) / l[(i, i)];
-        }
-        for i in (0..n).rev() {
-            let s: f64 = (i + 1..n).map(|k| l[(k, i)] * y[k]).sum();
-            y[i] = (y[i] - s) / l[(i, i)];
-        }
-        y * self.safety
+        let solved = self.factor.solve_lower_triangular_mut(&mut y)
+            && self.factor.tr_solve_lower_triangular_mut(&mut y);
+        y *= self.safety;
+        (solved && y.iter().all(|v| v.is_finite())).then_some(y)
     }
 
     /// The mobility among `links` (indices into [`jacobians_t`](Self::jacobians_t)):
@@ -173,34 +167,28 @@ impl JointSpace {
     /// its tracked links) and for `i <= j` (`A_ji = A_ij^T`); `None` if a
     /// block is not finite.
     pub fn among(&self, links: &[usize]) -> Option<Mobility> {
-        let l = &self.factor;
-        let ndofs = l.nrows();
-        // Y_j by rows (a row of six per degree of freedom): the forward
-        // substitution for all six columns at once.
-        let ys: Vec<Vec<Vector6<f64>>> = links
-            .iter()
-            .map(|&j| {
-                let jt = &self.jacobians_t[j];
-                let mut rows: Vec<Vector6<f64>> = Vec::with_capacity(ndofs);
-                for i in 0..ndofs {
-                    let mut y = Vector6::from_fn(|c, _| jt[(i, c)]);
-                    for (k, row) in rows.iter().enumerate() {
-                        y.axpy(-l[(i, k)], row, 1.0);
-                    }
-                    rows.push(y / l[(i, i)]);
-                }
-                rows
-            })
-            .collect();
+        // Y_j^T (6 x dofs): its columns, contiguous, are Y_j's rows.
+        let mut ys = Vec::with_capacity(links.len());
+        for &j in links {
+            let mut y = self.jacobians_t[j].clone();
+            if !self.factor.solve_lower_triangular_mut(&mut y) {
+                return None;
+            }
+            ys.push(y.transpose());
+        }
         let n = links.len();
         let mut blocks = vec![Matrix6::zeros(); n * n];
         for a in 0..n {
             for b in a..n {
                 // A_ab = sum over rows k of y_ak y_bk^T (exactly symmetric for a = b).
                 let mut sum = [[0.0; 6]; 6];
-                for (ya, yb) in ys[a].iter().zip(&ys[b]) {
-                    for (column, y) in sum.iter_mut().zip(yb.iter()) {
-                        for (x, r) in column.iter_mut().zip(ya.iter()) {
+                for (ya, yb) in ys[a]
+                    .as_slice()
+                    .chunks_exact(6)
+                    .zip(ys[b].as_slice().chunks_exact(6))
+                {
+                    for (column, y) in sum.iter_mut().zip(yb) {
+                        for (x, r) in column.iter_mut().zip(ya) {
                             *x += r * y;
                         }
                     }

@@ -161,3 +161,38 @@ fn rapiers_link_bodies_carry_the_velocity_of_the_last_substeps_start() {
         assert!((q_after[k] - q_before[k]).norm() > 1e-4, "link {k}");
     }
 }
+
+#[test]
+fn the_prediction_and_the_mobility_are_one_operator() {
+    // The free motion's velocity change `(M + C)^-1 x` and the blocks
+    // `J_i (M + C)^-1 J_j^T` come from the same factor by different solves:
+    // `J_i (M + C)^-1 (J_j^T p)` must be `A_ij p`, here for the leg's impulse
+    // seen at the base and at the leg, with the hexapod's servo damping.
+    let (world, base, leg) = world(0.5);
+    let link = |b| world.multibody_joints.rigid_body_link(b).unwrap().id;
+    let ids = [link(base), link(leg)];
+    let m = world
+        .multibody_joints
+        .rigid_body_link(leg)
+        .unwrap()
+        .multibody;
+    let step = Step::new(&world.integration_parameters, Vector::ZERO);
+    let joints = JointSpace::of(
+        world.multibody_joints.get_multibody(m).unwrap(),
+        &ids,
+        &step,
+    )
+    .unwrap();
+    let mobility = joints.among(&[0, 1]).unwrap();
+    let p = Vector6::new(1.0, 0.0, -2.0, 0.05, 0.0, 0.0) * 1e-3;
+    let dq = joints
+        .velocity_change(&(&joints.jacobians_t[1] * p))
+        .unwrap();
+    for k in 0..2 {
+        let by_prediction = joints.jacobians_t[k].tr_mul(&dq);
+        let by_blocks = mobility.block(k, 1) * p;
+        // Two orders of the same f64 sums: 1e-12 of the response.
+        let error = (Vector6::from_fn(|r, _| by_prediction[r]) - by_blocks).norm();
+        assert!(error <= 1e-12 * by_blocks.norm(), "link {k}: {error}");
+    }
+}
