@@ -167,28 +167,35 @@ impl JointSpace {
     /// its tracked links) and for `i <= j` (`A_ji = A_ij^T`); `None` if a
     /// block is not finite.
     pub fn among(&self, links: &[usize]) -> Option<Mobility> {
-        // Y_j^T (6 x dofs): its columns, contiguous, are Y_j's rows.
-        let mut ys = Vec::with_capacity(links.len());
-        for &j in links {
-            let mut y = self.jacobians_t[j].clone();
-            if !self.factor.solve_lower_triangular_mut(&mut y) {
-                return None;
-            }
-            ys.push(y.transpose());
-        }
+        let l = &self.factor;
+        let ndofs = l.nrows();
+        // Y_j by rows (a row of six per degree of freedom): the forward
+        // substitution for all six right-hand sides at once (a fifth fewer
+        // of the hexapod's instructions here than nalgebra's column solves).
+        let ys: Vec<Vec<Vector6<f64>>> = links
+            .iter()
+            .map(|&j| {
+                let jt = &self.jacobians_t[j];
+                let mut rows: Vec<Vector6<f64>> = Vec::with_capacity(ndofs);
+                for i in 0..ndofs {
+                    let mut y = Vector6::from_fn(|c, _| jt[(i, c)]);
+                    for (k, row) in rows.iter().enumerate() {
+                        y.axpy(-l[(i, k)], row, 1.0);
+                    }
+                    rows.push(y / l[(i, i)]);
+                }
+                rows
+            })
+            .collect();
         let n = links.len();
         let mut blocks = vec![Matrix6::zeros(); n * n];
         for a in 0..n {
             for b in a..n {
                 // A_ab = sum over rows k of y_ak y_bk^T (exactly symmetric for a = b).
                 let mut sum = [[0.0; 6]; 6];
-                for (ya, yb) in ys[a]
-                    .as_slice()
-                    .chunks_exact(6)
-                    .zip(ys[b].as_slice().chunks_exact(6))
-                {
-                    for (column, y) in sum.iter_mut().zip(yb) {
-                        for (x, r) in column.iter_mut().zip(ya) {
+                for (ya, yb) in ys[a].iter().zip(&ys[b]) {
+                    for (column, y) in sum.iter_mut().zip(yb.iter()) {
+                        for (x, r) in column.iter_mut().zip(ya.iter()) {
                             *x += r * y;
                         }
                     }
