@@ -201,14 +201,13 @@ fn turning_strips_leave_little_more_than_the_cut_ones() {
         assert!(c.1 || !is_cut(i), "facet {i} is cut but was settled");
     }
     // Measured: 324 left by the radius test, 98 by settle, 84 cut, of 400.
+    // The case is a leg half in the sand: fewer than 50 cut facets would
+    // mean the frame no longer puts it there.
     assert!(cut > 50, "the case cuts {cut} facets");
-    assert!(
-        left >= cut,
-        "settle settled a cut facet ({left} left, {cut} cut)"
-    );
     // The bound sums the three corners' squares where the largest alone
     // decides: for a strip's triangle the other two add up to a fifth more.
     assert!(4 * left <= 5 * cut, "settle leaves {left} for {cut} cut");
+    // What settle is for: the spheres leave 3.9 times the cut facets here.
     assert!(
         radius_left >= 3 * cut,
         "the radius test alone leaves {radius_left}"

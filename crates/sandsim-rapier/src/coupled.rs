@@ -113,7 +113,7 @@ impl Coupling {
                         change.iter().zip(&joints.servo).map(|(d, c)| d * c),
                     );
                     joints
-                        .velocity_change(&(damped + &mem.impulse))
+                        .velocity_change(damped + &mem.impulse)
                         .map(|dv| &velocity + &change - dv)
                 }
                 _ => None,

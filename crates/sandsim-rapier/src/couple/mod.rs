@@ -27,8 +27,8 @@ use crate::predict::Step;
 const SWEEPS: usize = 100;
 
 /// The factor by which the mobility (and the velocity change the prediction
-/// uses, `JointSpace::velocity_change`) is taken larger than the model gives, for rapier steps of
-/// `substeps` substeps. The hold is a feedback through the prediction: with
+/// uses, `JointSpace::velocity_change`) is taken larger than the model
+/// gives, for rapier steps of `substeps` substeps. The hold is a feedback through the prediction: with
 /// the true mobility `r` times the one used, a held link's error obeys
 /// `z^2 - (2 - 2r) z - (r - 1) = 0` per step, which swings with a period of
 /// two steps once `r > 4/3`, and settles at once for `r = 1`.
@@ -153,12 +153,11 @@ impl JointSpace {
     /// `(M + C)^-1 x` times [`mobility_safety`]: the change of the
     /// generalised velocity that the generalised impulse `x` gives (two
     /// triangular solves with the factor); `None` if it is not finite.
-    pub fn velocity_change(&self, x: &DVector<f64>) -> Option<DVector<f64>> {
-        let mut y = x.clone();
-        let solved = self.factor.solve_lower_triangular_mut(&mut y)
-            && self.factor.tr_solve_lower_triangular_mut(&mut y);
-        y *= self.safety;
-        (solved && y.iter().all(|v| v.is_finite())).then_some(y)
+    pub fn velocity_change(&self, mut x: DVector<f64>) -> Option<DVector<f64>> {
+        let solved = self.factor.solve_lower_triangular_mut(&mut x)
+            && self.factor.tr_solve_lower_triangular_mut(&mut x);
+        x *= self.safety;
+        (solved && x.iter().all(|v| v.is_finite())).then_some(x)
     }
 
     /// The mobility among `links` (indices into [`jacobians_t`](Self::jacobians_t)):
@@ -169,31 +168,30 @@ impl JointSpace {
     pub fn among(&self, links: &[usize]) -> Option<Mobility> {
         let l = &self.factor;
         let ndofs = l.nrows();
-        // Y_j by rows (a row of six per degree of freedom): the forward
-        // substitution for all six right-hand sides at once (a fifth fewer
-        // of the hexapod's instructions here than nalgebra's column solves).
-        let ys: Vec<Vec<Vector6<f64>>> = links
-            .iter()
-            .map(|&j| {
-                let jt = &self.jacobians_t[j];
-                let mut rows: Vec<Vector6<f64>> = Vec::with_capacity(ndofs);
-                for i in 0..ndofs {
-                    let mut y = Vector6::from_fn(|c, _| jt[(i, c)]);
-                    for (k, row) in rows.iter().enumerate() {
-                        y.axpy(-l[(i, k)], row, 1.0);
-                    }
-                    rows.push(y / l[(i, i)]);
+        // Y_j by rows (a row of six per degree of freedom), link after link
+        // in one buffer: the forward substitution for all six right-hand
+        // sides at once (a fifth fewer of the hexapod's instructions here
+        // than nalgebra's column solves).
+        let mut ys: Vec<Vector6<f64>> = Vec::with_capacity(links.len() * ndofs);
+        for &j in links {
+            let jt = &self.jacobians_t[j];
+            let start = ys.len();
+            for i in 0..ndofs {
+                let mut y = Vector6::from_fn(|c, _| jt[(i, c)]);
+                for (k, row) in ys[start..].iter().enumerate() {
+                    y.axpy(-l[(i, k)], row, 1.0);
                 }
-                rows
-            })
-            .collect();
+                ys.push(y / l[(i, i)]);
+            }
+        }
+        let rows = |a: usize| &ys[a * ndofs..(a + 1) * ndofs];
         let n = links.len();
         let mut blocks = vec![Matrix6::zeros(); n * n];
         for a in 0..n {
             for b in a..n {
                 // A_ab = sum over rows k of y_ak y_bk^T (exactly symmetric for a = b).
                 let mut sum = [[0.0; 6]; 6];
-                for (ya, yb) in ys[a].iter().zip(&ys[b]) {
+                for (ya, yb) in rows(a).iter().zip(rows(b)) {
                     for (column, y) in sum.iter_mut().zip(yb.iter()) {
                         for (x, r) in column.iter_mut().zip(ya.iter()) {
                             *x += r * y;

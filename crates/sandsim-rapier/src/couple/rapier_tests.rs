@@ -75,13 +75,13 @@ fn twists(world: &PhysicsWorld, m: MultibodyIndex, links: &[usize]) -> Vec<Vecto
         .collect()
 }
 
-/// With `substeps` and a hip servo of damping `c` (N m s/rad): each link's
-/// relative error, the change of its twist over the step in which a wrench
-/// acts on the leg against the model's `A p` (safety factor taken out).
-fn errors(c: f32, substeps: usize) -> [f64; 2] {
-    let (mut world, base, leg) = world(c);
-    world.integration_parameters.num_solver_iterations = substeps;
-    world.step();
+/// The world's multibody, its two links' ids (base, leg) and their
+/// joint-space operators over the coming step.
+fn joint_space(
+    world: &PhysicsWorld,
+    base: RigidBodyHandle,
+    leg: RigidBodyHandle,
+) -> (MultibodyIndex, [usize; 2], JointSpace) {
     let link = |b| world.multibody_joints.rigid_body_link(b).unwrap().id;
     let ids = [link(base), link(leg)];
     let m = world
@@ -90,14 +90,24 @@ fn errors(c: f32, substeps: usize) -> [f64; 2] {
         .unwrap()
         .multibody;
     let step = Step::new(&world.integration_parameters, Vector::ZERO);
-    let mobility = JointSpace::of(
+    let joints = JointSpace::of(
         world.multibody_joints.get_multibody(m).unwrap(),
         &ids,
         &step,
     )
-    .unwrap()
-    .among(&[0, 1])
     .unwrap();
+    (m, ids, joints)
+}
+
+/// With `substeps` and a hip servo of damping `c` (N m s/rad): each link's
+/// relative error, the change of its twist over the step in which a wrench
+/// acts on the leg against the model's `A p` (safety factor taken out).
+fn errors(c: f32, substeps: usize) -> [f64; 2] {
+    let (mut world, base, leg) = world(c);
+    world.integration_parameters.num_solver_iterations = substeps;
+    world.step();
+    let (m, ids, joints) = joint_space(&world, base, leg);
+    let mobility = joints.among(&[0, 1]).unwrap();
     let before = twists(&world, m, &ids);
     // 2 N down and 1 N sideways on the leg, 0.05 N m about x, for one step.
     world.bodies[leg].add_force(Vector::new(1.0, 0.0, -2.0), true);
@@ -169,25 +179,10 @@ fn the_prediction_and_the_mobility_are_one_operator() {
     // `J_i (M + C)^-1 (J_j^T p)` must be `A_ij p`, here for the leg's impulse
     // seen at the base and at the leg, with the hexapod's servo damping.
     let (world, base, leg) = world(0.5);
-    let link = |b| world.multibody_joints.rigid_body_link(b).unwrap().id;
-    let ids = [link(base), link(leg)];
-    let m = world
-        .multibody_joints
-        .rigid_body_link(leg)
-        .unwrap()
-        .multibody;
-    let step = Step::new(&world.integration_parameters, Vector::ZERO);
-    let joints = JointSpace::of(
-        world.multibody_joints.get_multibody(m).unwrap(),
-        &ids,
-        &step,
-    )
-    .unwrap();
+    let (_, _, joints) = joint_space(&world, base, leg);
     let mobility = joints.among(&[0, 1]).unwrap();
     let p = Vector6::new(1.0, 0.0, -2.0, 0.05, 0.0, 0.0) * 1e-3;
-    let dq = joints
-        .velocity_change(&(&joints.jacobians_t[1] * p))
-        .unwrap();
+    let dq = joints.velocity_change(&joints.jacobians_t[1] * p).unwrap();
     for k in 0..2 {
         let by_prediction = joints.jacobians_t[k].tr_mul(&dq);
         let by_blocks = mobility.block(k, 1) * p;
