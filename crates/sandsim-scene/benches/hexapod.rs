@@ -12,7 +12,8 @@
 //! world (convex hulls, facet meshes) is not counted. The whole of `sandsim
 //! run`'s stepping is timed (granular forces, controller, rapier, recording).
 //! The figures are medians over the rounds. Both worlds are also run at
-//! rapier's default of 4 substeps (the world has `substeps = 1`), as ratios
+//! rapier's default of 4 substeps (the world has `substeps = 1`), and with
+//! impulse joints (`joints = "impulse"`, each foot judged alone), as ratios
 //! to the world's walking rate of the same round.
 //!
 //! A peer in the same run: with `-- --python PATH` (a Python with PyPI's
@@ -26,10 +27,12 @@ use std::path::Path;
 use std::process::Command;
 use std::time::Instant;
 
-use sandsim_scene::model::Vec3;
+use sandsim_scene::model::{Coupling, JointModel, Vec3};
 use sandsim_scene::{Scene, simulate};
 
-fn world(in_air: bool, seconds: f64, substeps: Option<u32>) -> Scene {
+/// The world for `seconds` of gait from t = 0, in the air or on the sand, at
+/// its substeps or at `substeps`, with impulse joints if `impulse`.
+fn world(in_air: bool, seconds: f64, substeps: Option<u32>, impulse: bool) -> Scene {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
     let mut scene = sandsim_scene::load(&path).unwrap();
     scene.simulation.duration = seconds;
@@ -37,6 +40,10 @@ fn world(in_air: bool, seconds: f64, substeps: Option<u32>) -> Scene {
         scene.simulation.substeps = substeps;
     }
     scene.robots[0].controller.start = 0.0;
+    if impulse {
+        scene.robots[0].joints = JointModel::Impulse;
+        scene.robots[0].coupling = Coupling::Links;
+    }
     if in_air {
         scene.robots[0].position = Vec3([0.0, 0.0, 5.0]);
         scene.simulation.gravity = Vec3([0.0, 0.0, -0.001]);
@@ -91,10 +98,12 @@ fn main() {
         .iter()
         .position(|a| a == "--python")
         .and_then(|i| args.get(i + 1).cloned());
-    let walk = [world(false, 1.0, None), world(false, 3.0, None)];
-    let air = [world(true, 1.0, None), world(true, 3.0, None)];
-    let walk4 = [world(false, 1.0, Some(4)), world(false, 3.0, Some(4))];
-    let air4 = [world(true, 1.0, Some(4)), world(true, 3.0, Some(4))];
+    let pair = |in_air, substeps, impulse| {
+        [1.0, 3.0].map(|seconds| world(in_air, seconds, substeps, impulse))
+    };
+    let (walk, air) = (pair(false, None, false), pair(true, None, false));
+    let (walk4, air4) = (pair(false, Some(4), false), pair(true, Some(4), false));
+    let (walk_impulse, air_impulse) = (pair(false, None, true), pair(true, None, true));
     let facets: usize = {
         let sim = sandsim_scene::Sim::build(&walk[0]).unwrap();
         let feet = sim.robots()[0].feet();
@@ -126,6 +135,8 @@ fn main() {
     let mut ratios = Vec::new();
     let mut walking4 = Vec::new();
     let mut in_air4 = Vec::new();
+    let mut walking_impulse = Vec::new();
+    let mut in_air_impulse = Vec::new();
     let mut peers: [Vec<f64>; 3] = Default::default();
     let mut against: [Vec<f64>; 3] = Default::default();
     let mut version = String::new();
@@ -144,9 +155,12 @@ fn main() {
         ratios.push(a / w);
         walking4.push(rate(&walk4) / w);
         in_air4.push(rate(&air4) / w);
+        walking_impulse.push(rate(&walk_impulse) / w);
+        in_air_impulse.push(rate(&air_impulse) / w);
     }
     let (sw, sa) = (median(walking), median(in_air));
     let (r4, ra4) = (median(walking4), median(in_air4));
+    let (ri, rai) = (median(walking_impulse), median(in_air_impulse));
     let dt = walk[0].simulation.timestep;
     println!(
         "hexapod, {facets} foot facets ({} per leg), dt {dt} s, one core:",
@@ -170,6 +184,12 @@ fn main() {
         r4 * sw,
         r4 * sw * dt,
         ra4 * sw
+    );
+    println!(
+        "  with impulse joints (each foot alone): walking {:.0} steps/s ({ri:.2}x the world's rate, {:.1}x real time), in the air {:.0} steps/s ({rai:.2}x)",
+        ri * sw,
+        ri * sw * dt,
+        rai * sw
     );
     match python {
         Some(_) => {

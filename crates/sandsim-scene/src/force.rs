@@ -99,7 +99,7 @@ pub fn initial_wrenches(scene: &Scene) -> Result<InitialWrenches, SceneError> {
         let mut sand = GranularForces::new(checked.medium.clone());
         let handles = described
             .description
-            .insert(&mut world, &mut sand, &c.world_from_root, true)
+            .insert(&mut world, &mut sand, &c.world_from_root, true, r.joints)
             .map_err(|e| place.at("urdf", e.to_string()))?;
         let effects = checked.medium.effects().without(Effect::InertialDrag);
         let medium = checked

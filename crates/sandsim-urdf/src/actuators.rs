@@ -14,10 +14,11 @@
 //! Units: revolute and continuous joints in rad, rad/s, N m, N m/rad and
 //! N m s/rad; prismatic joints in m, m/s, N, N/m and N s/m.
 
-use rapier3d::prelude::{JointAxis, MotorModel, MultibodyJointHandle, PhysicsWorld};
+use rapier3d::prelude::{JointAxis, MotorModel, PhysicsWorld};
 
+use crate::joints;
 use crate::urdf_rs::JointType;
-use crate::{RobotDescription, RobotHandles};
+use crate::{JointHandle, RobotDescription, RobotHandles};
 
 /// Gains of a PD joint servo (a scene's `gains = { stiffness, damping }`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Deserialize)]
@@ -55,8 +56,8 @@ pub struct Drive {
     pub name: String,
     /// Whether the joint slides (prismatic, m) rather than turns (rad).
     pub linear: bool,
-    /// The multibody joint.
-    pub handle: MultibodyJointHandle,
+    /// The rapier joint.
+    pub handle: JointHandle,
     /// Effort limit from the URDF (N m or N); infinite where the URDF gives none.
     pub effort_limit: f64,
     /// Velocity limit from the URDF (rad/s or m/s); infinite where none is given.
@@ -67,6 +68,9 @@ pub struct Drive {
     pub command: Command,
     /// The rate-limited reference the servo follows (position, velocity).
     reference: Option<(f64, f64)>,
+    /// The position at the last [`Actuators::apply`] (rad or m): an impulse
+    /// joint's angle is unwrapped against it.
+    last_position: f64,
 }
 
 impl Command {
@@ -143,6 +147,7 @@ impl Actuators {
                     velocity: 0.0,
                 },
                 reference: None,
+                last_position: 0.0,
             });
         }
         Actuators { drives, refused: 0 }
@@ -156,21 +161,17 @@ impl Actuators {
     /// Position and velocity of drive `i` now.
     pub fn state(&self, world: &PhysicsWorld, i: usize) -> JointState {
         let d = &self.drives[i];
-        let Some((multibody, link)) = world.multibody_joints.get(d.handle) else {
+        let Some((position, velocity)) = joints::read(world, d.handle, d.linear) else {
             return JointState::default();
         };
-        let Some(link) = multibody.link(link) else {
-            return JointState::default();
+        let position = match d.handle {
+            // Within a step a joint turns by far less than half a turn.
+            JointHandle::Impulse(_) if !d.linear => {
+                d.last_position + joints::wrapped(position - d.last_position)
+            }
+            _ => position,
         };
-        let coord = if d.linear { 0 } else { 3 };
-        JointState {
-            position: link.joint().coords()[coord] as f64,
-            velocity: multibody
-                .generalized_velocity()
-                .get(link.assembly_id())
-                .copied()
-                .unwrap_or(0.0) as f64,
-        }
+        JointState { position, velocity }
     }
 
     /// Holds every joint where it is now (the initial pose).
@@ -197,6 +198,7 @@ impl Actuators {
         for i in 0..self.drives.len() {
             let state = self.state(world, i);
             let d = &mut self.drives[i];
+            d.last_position = state.position;
             if !d.command.is_finite() {
                 self.refused += 1;
                 d.command = Command::Position {
@@ -252,30 +254,32 @@ impl Actuators {
                 max_force
             };
             let axis = d.axis();
-            let Some((multibody, link_id)) = world.multibody_joints.get_mut(d.handle) else {
-                continue;
-            };
-            let Some(link) = multibody.link_mut(link_id) else {
-                continue;
+            // rapier's impulse joint takes the shorter way to an angle
+            // within a turn of its own, which lies in (-pi, pi].
+            let position = match d.handle {
+                JointHandle::Impulse(_) if !d.linear => joints::wrapped(position),
+                _ => position,
             };
             let (position, velocity) = (position as f32, velocity as f32);
             let (stiffness, damping) = (gains.stiffness as f32, gains.damping as f32);
-            let motor = &link.joint.data.motors[axis as usize];
-            let changed = motor.target_pos != position
-                || motor.target_vel != velocity
-                || motor.stiffness != stiffness
-                || motor.damping != damping
-                || motor.max_force != max_force
-                || motor.model != MotorModel::ForceBased;
-            let body = link.rigid_body_handle();
-            link.joint
-                .data
-                .set_motor_model(axis, MotorModel::ForceBased)
-                .set_motor(axis, position, velocity, stiffness, damping)
-                .set_motor_max_force(axis, max_force);
+            let mut changed = false;
+            let body = joints::edit(world, d.handle, |joint| {
+                let motor = &joint.motors[axis as usize];
+                changed = motor.target_pos != position
+                    || motor.target_vel != velocity
+                    || motor.stiffness != stiffness
+                    || motor.damping != damping
+                    || motor.max_force != max_force
+                    || motor.model != MotorModel::ForceBased;
+                joint
+                    .set_motor_model(axis, MotorModel::ForceBased)
+                    .set_motor(axis, position, velocity, stiffness, damping)
+                    .set_motor_max_force(axis, max_force);
+            });
+            let Some(body) = body else { continue };
             // rapier lets a robot at rest for 0.5 s fall asleep, and a new
             // motor target does not wake it: a gait starting later would
-            // never move it. A changed servo wakes its multibody (one that
+            // never move it. A changed servo wakes its robot (one that
             // holds a fixed target may sleep).
             if changed {
                 world.wake_up(body, true);

@@ -1,13 +1,13 @@
-//! Inserting a checked robot into a rapier world: one multibody, mesh
-//! collision shapes as convex hulls, no self-collision, feet tracked by the
-//! granular plugin.
+//! Inserting a checked robot into a rapier world: one multibody (or rigid
+//! bodies held by impulse joints), mesh collision shapes as convex hulls, no
+//! self-collision, feet tracked by the granular plugin.
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::Isometry3;
 use rapier3d::prelude::{
-    ColliderBuilder, ColliderHandle, Group, InteractionGroups, InteractionTestMode,
-    MultibodyJointHandle, PhysicsWorld, RigidBodyHandle,
+    ColliderBuilder, ColliderHandle, Group, ImpulseJointHandle, InteractionGroups,
+    InteractionTestMode, MultibodyJointHandle, PhysicsWorld, RigidBodyHandle,
 };
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use sandsim_rapier::adapter::{isometry_to_rapier, vector_to_rapier};
@@ -29,6 +29,32 @@ pub const ROBOT_GROUPS: InteractionGroups = InteractionGroups::new(
     InteractionTestMode::And,
 );
 
+/// How a robot's joints are simulated in rapier (a scene's `joints =
+/// "multibody" | "impulse"`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum JointModel {
+    /// One multibody in joint coordinates (reduced coordinates): the joints
+    /// hold exactly, the joint-space mass matrix is built and factored every
+    /// substep.
+    #[default]
+    Multibody,
+    /// A rigid body per link, held together by impulse joints that rapier's
+    /// solver enforces iteratively with the contacts: cheaper per step, the
+    /// joints may open a little under load (the walking hexapod's by up to
+    /// 0.1 mm at dt = 1 ms), and the feet can only be judged each alone.
+    Impulse,
+}
+
+/// A robot's joint in rapier, as [`JointModel`] chose it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointHandle {
+    /// A link of the robot's multibody.
+    Multibody(MultibodyJointHandle),
+    /// An impulse joint between two link bodies.
+    Impulse(ImpulseJointHandle),
+}
+
 /// A foot in the rapier world.
 #[derive(Clone, Debug)]
 pub struct FootHandles {
@@ -48,16 +74,16 @@ pub struct RobotHandles {
     /// The rigid body of each URDF link, in link order (`None` for a link the
     /// loader merged into its parent: an empty link on a fixed joint).
     pub links: Vec<Option<RigidBodyHandle>>,
-    /// The multibody joint of each URDF joint, in joint order (`None` for a
+    /// The rapier joint of each URDF joint, in joint order (`None` for a
     /// joint merged away).
-    pub joints: Vec<Option<MultibodyJointHandle>>,
+    pub joints: Vec<Option<JointHandle>>,
     /// The feet, as in [`RobotDescription::feet`].
     pub feet: Vec<FootHandles>,
 }
 
 impl RobotDescription {
     /// Inserts the robot into `world` with its root link at `world_from_root`
-    /// (m, world frame), its joints as one rapier multibody, its masses from
+    /// (m, world frame), its joints as `joints` says, its masses from
     /// the URDF's inertials, and every foot tracked by `sand`. rapier3d-urdf
     /// builds the links and the primitive collision shapes; each mesh
     /// collision shape is added here as the convex hull of the mesh (rapier's
@@ -68,6 +94,7 @@ impl RobotDescription {
         sand: &mut GranularForces,
         world_from_root: &Isometry3<f64>,
         fixed_root: bool,
+        joints: JointModel,
     ) -> Result<RobotHandles, UrdfError> {
         let options = UrdfLoaderOptions {
             shift: isometry_to_rapier(world_from_root),
@@ -82,19 +109,56 @@ impl RobotDescription {
             .iter()
             .map(|j| j.source_urdf_joint_index())
             .collect();
-        let handles = loaded.insert_using_multibody_joints(
-            &mut world.bodies,
-            &mut world.colliders,
-            &mut world.multibody_joints,
-            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-        );
+        let (bodies, inserted): (Vec<RigidBodyHandle>, Vec<Option<JointHandle>>) = match joints {
+            JointModel::Multibody => {
+                let h = loaded.insert_using_multibody_joints(
+                    &mut world.bodies,
+                    &mut world.colliders,
+                    &mut world.multibody_joints,
+                    UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+                );
+                // rapier damps every free angular coordinate of a multibody
+                // by 0.1 N m s/rad unless told otherwise: the hips' servos
+                // would damp by that much more than their gains say, and the
+                // base's free rotation would be damped too. The URDF gives
+                // no damping, so there is none.
+                if let Some(joint) = h.joints.iter().find_map(|j| j.joint) {
+                    if let Some((multibody, _)) = world.multibody_joints.get_mut(joint) {
+                        multibody.damping_mut().fill(0.0);
+                    }
+                }
+                let bodies = h.links.iter().map(|l| l.body).collect();
+                let inserted = h
+                    .joints
+                    .iter()
+                    .map(|j| j.joint.map(JointHandle::Multibody))
+                    .collect();
+                (bodies, inserted)
+            }
+            JointModel::Impulse => {
+                // No self-contacts either way: the robot's collision
+                // groups (below) keep its links apart.
+                let h = loaded.insert_using_impulse_joints(
+                    &mut world.bodies,
+                    &mut world.colliders,
+                    &mut world.impulse_joints,
+                );
+                let bodies = h.links.iter().map(|l| l.body).collect();
+                let inserted = h
+                    .joints
+                    .iter()
+                    .map(|j| Some(JointHandle::Impulse(j.joint)))
+                    .collect();
+                (bodies, inserted)
+            }
+        };
         let mut links = vec![None; self.robot.links.len()];
-        for (k, link) in handles.links.iter().enumerate() {
-            links[link_of[k]] = Some(link.body);
+        for (k, body) in bodies.into_iter().enumerate() {
+            links[link_of[k]] = Some(body);
         }
         let mut joints = vec![None; self.robot.joints.len()];
-        for (k, joint) in handles.joints.iter().enumerate() {
-            joints[joint_of[k]] = joint.joint;
+        for (k, joint) in inserted.into_iter().enumerate() {
+            joints[joint_of[k]] = joint;
         }
         // Mesh collision shapes, which rapier's loader skips. Links of one
         // mesh at one pose (a hexapod's six legs) share one hull.

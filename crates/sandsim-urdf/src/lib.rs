@@ -36,8 +36,11 @@ mod describe;
 mod error;
 pub mod gait;
 mod insert;
+mod joints;
 
 pub use describe::{describe, pose, Foot, Resolution, RobotDescription};
 pub use error::UrdfError;
-pub use insert::{FootHandles, RobotHandles, HULL_VERTICES_MAX, ROBOT_GROUPS};
+pub use insert::{
+    FootHandles, JointHandle, JointModel, RobotHandles, HULL_VERTICES_MAX, ROBOT_GROUPS,
+};
 pub use rapier3d_urdf::urdf_rs;

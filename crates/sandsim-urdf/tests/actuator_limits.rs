@@ -2,12 +2,14 @@
 //! asked to go far moves no faster than its `limit velocity` and pushes no
 //! harder than its `limit effort` (the probe leg's slide: 0.5 m/s, 50 N); an
 //! effort command pushes with exactly that effort, a free joint exerts
-//! nothing, and a non-finite command never reaches rapier.
+//! nothing, and a non-finite command never reaches rapier. With impulse
+//! joints the slide keeps the same limits.
 mod common;
 
 use rapier3d::prelude::*;
 use sandsim_rapier::GranularForces;
 use sandsim_urdf::actuators::{Actuators, Command, Gains};
+use sandsim_urdf::JointModel;
 
 struct Leg {
     world: PhysicsWorld,
@@ -19,7 +21,12 @@ struct Leg {
 /// The probe leg with its base fixed `height` up (the foot 0.1 m lower), its
 /// slide servo stiff.
 fn leg(height: f64) -> Leg {
-    let (world, sand, robot, handles) = common::probe_leg(height);
+    leg_with(height, JointModel::Multibody)
+}
+
+/// As [`leg`], the slide simulated as `joints` says.
+fn leg_with(height: f64, joints: JointModel) -> Leg {
+    let (world, sand, robot, handles) = common::probe_leg_with(height, joints);
     let gains = Gains {
         stiffness: 1e5,
         damping: 1e3,
@@ -47,7 +54,16 @@ fn step(l: &mut Leg) {
 
 #[test]
 fn the_velocity_limit_bounds_a_long_move() {
-    let mut l = leg(0.3);
+    long_move(JointModel::Multibody);
+}
+
+#[test]
+fn the_velocity_limit_bounds_a_long_move_of_an_impulse_joint() {
+    long_move(JointModel::Impulse);
+}
+
+fn long_move(joints: JointModel) {
+    let mut l = leg_with(0.3, joints);
     assert_eq!(l.actuators.drives[0].velocity_limit, 0.5);
     // 15 cm down (the slide's axis is +z: down is negative), asked at once.
     l.actuators.drives[0].command = Command::Position {
@@ -60,7 +76,7 @@ fn the_velocity_limit_bounds_a_long_move() {
         fastest = fastest.max(l.actuators.state(&l.world, 0).velocity.abs());
     }
     let reached = l.actuators.state(&l.world, 0).position;
-    eprintln!("fastest {fastest:.5} m/s, reached {reached:.5} m");
+    eprintln!("{joints:?}: fastest {fastest:.5} m/s, reached {reached:.5} m");
     // The reference moves at 0.5 m/s; the stiff servo follows it within 1 %.
     assert!(fastest < 0.5 * 1.01, "{fastest} m/s");
     assert!(
@@ -72,8 +88,17 @@ fn the_velocity_limit_bounds_a_long_move() {
 
 #[test]
 fn the_effort_limit_bounds_a_push_into_the_sand() {
+    push(JointModel::Multibody);
+}
+
+#[test]
+fn the_effort_limit_bounds_a_push_of_an_impulse_joint() {
+    push(JointModel::Impulse);
+}
+
+fn push(joints: JointModel) {
     // The foot 5 cm deep; the slide reaches 20 cm further (its limit).
-    let mut l = leg(0.05);
+    let mut l = leg_with(0.05, joints);
     assert_eq!(l.actuators.drives[0].effort_limit, 50.0);
     // All the way down: 50 N stall the 2 cm pad some 19 cm deep (k = K pi
     // R^2 = 255 N/m), before the slide's limit.
@@ -88,7 +113,9 @@ fn the_effort_limit_bounds_a_push_into_the_sand() {
     }
     let pushed = l.sand.body_wrench(l.foot).unwrap().force.z;
     let weight = l.world.bodies[l.foot].mass() as f64 * 9.81;
-    eprintln!("strongest effort {strongest:.4} N, sand holds the foot with {pushed:.4} N");
+    eprintln!(
+        "{joints:?}: strongest effort {strongest:.4} N, sand holds the foot with {pushed:.4} N"
+    );
     assert!(strongest <= 50.0, "{strongest}");
     // Stalled: the sand carries the servo's 50 N and the foot's weight
     // (f32 forces: 1e-4).

@@ -164,7 +164,7 @@ pub(crate) fn insert(
     let place = Place::new(&scene.file, checked.field());
     let DescribedRobot { name, description } = described;
     let handles = description
-        .insert(world, sand, &checked.world_from_root, r.fixed)
+        .insert(world, sand, &checked.world_from_root, r.fixed, r.joints)
         .map_err(|e| place.at("urdf", e.to_string()))?;
     if r.coupling == crate::model::Coupling::Multibody {
         for foot in &handles.feet {

@@ -2,11 +2,12 @@
 //! feet patterns and the controller's joints are checked when the robot is built).
 
 use nalgebra::{Isometry3, Translation3};
+use sandsim_urdf::JointModel;
 use sandsim_urdf::actuators::Gains;
 
 use super::rules::{COORDINATE_MAX, Fail};
 use crate::error::SceneError;
-use crate::model::Robot;
+use crate::model::{Coupling, Robot};
 
 /// A robot whose numbers are checked.
 #[derive(Clone, Debug)]
@@ -62,6 +63,12 @@ pub(crate) fn check(r: &Robot, index: usize, fail: &Fail) -> Result<CheckedRobot
     )?;
     for (i, x) in r.orientation_rpy_deg.0.iter().enumerate() {
         fail.finite(&format!("{}[{i}]", at("orientation_rpy_deg")), *x)?;
+    }
+    if r.coupling == Coupling::Multibody && r.joints != JointModel::Multibody {
+        return Err(fail.at(
+            at("coupling"),
+            "\"multibody\" needs joints = \"multibody\": the feet are held together through the multibody's mass matrix (use coupling = \"links\" with impulse joints)",
+        ));
     }
     let Gains { stiffness, damping } = r.gains;
     fail.within(&at("gains.stiffness"), stiffness, 0.0, 1e9)?;

@@ -15,6 +15,7 @@ use serde::Deserialize;
 
 pub use body::{Body, Motion, ShapeKind};
 pub use robot::{ControllerSpec, Coupling, DEFAULT_GAINS, LinkResolution, Robot};
+pub use sandsim_urdf::JointModel;
 pub use vec3::Vec3;
 
 /// A scene: time stepping, the granular medium, bodies, robots and the ROS 2

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use sandsim_urdf::JointModel;
 use sandsim_urdf::actuators::Gains;
 use sandsim_urdf::gait::Gait;
 use serde::Deserialize;
@@ -29,6 +30,7 @@ pub const DEFAULT_GAINS: Gains = Gains {
 /// link_resolution = [{ links = "leg_l.*", edge = 0.003 }]
 /// gains = { stiffness = 20.0, damping = 0.5 }   # N m/rad, N m s/rad (N/m, N s/m)
 /// coupling = "links"                        # links | multibody (see `Coupling`)
+/// joints = "multibody"                      # multibody | impulse (see `JointModel`)
 /// [robots.controller]
 /// type = "tripod"                           # hold | tripod | trot | burrow | velocity
 /// start = 0.5                               # s: stand until then
@@ -68,6 +70,10 @@ pub struct Robot {
     /// How the sand holds the feet (default [`Coupling::Links`]).
     #[serde(default)]
     pub coupling: Coupling,
+    /// How rapier simulates the joints (default [`JointModel::Multibody`]);
+    /// `coupling = "multibody"` needs the multibody.
+    #[serde(default)]
+    pub joints: JointModel,
     /// The built-in controller (default: hold every joint from the start).
     #[serde(default)]
     pub controller: ControllerSpec,
@@ -79,12 +85,12 @@ pub struct Robot {
 pub enum Coupling {
     /// Each foot by itself, with its own mass and the constraint wrench of
     /// the last step. Robust; its error is first order in the time step with
-    /// a large constant (the hexapod's distance 18 % off at 1 ms).
+    /// a large constant (the hexapod's distance 11 % off at 1 ms).
     #[default]
     Links,
     /// All feet of the robot together, each with the mobility the whole
     /// robot gives it (`sandsim_rapier::GranularForces::couple_multibody`,
-    /// `docs/plugin.md`): the hexapod's distance 5.5 % off at 1 ms and no
+    /// `docs/plugin.md`): the hexapod's distance 3.4 % off at 1 ms and no
     /// ringing; the quadruped's light two-joint legs still ring at 1 ms with
     /// it (its figures in `docs/convergence/`).
     Multibody,
@@ -140,6 +146,7 @@ impl Robot {
             link_resolution: Vec::new(),
             gains: DEFAULT_GAINS,
             coupling: Coupling::Links,
+            joints: JointModel::Multibody,
             controller: ControllerSpec::default(),
         }
     }

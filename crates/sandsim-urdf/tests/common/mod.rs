@@ -7,11 +7,19 @@ use nalgebra::Isometry3;
 use rapier3d::prelude::*;
 use sandsim_law::Medium;
 use sandsim_rapier::GranularForces;
-use sandsim_urdf::{describe, RobotDescription, RobotHandles};
+use sandsim_urdf::{describe, JointModel, RobotDescription, RobotHandles};
 
 /// The probe leg (robots/probes/probe_leg.urdf) with its base fixed `height`
 /// up (m; its foot frame 0.1 m lower), in the paper's glass beads.
 pub fn probe_leg(height: f64) -> (PhysicsWorld, GranularForces, RobotDescription, RobotHandles) {
+    probe_leg_with(height, JointModel::Multibody)
+}
+
+/// As [`probe_leg`], its slide simulated as `joints` says.
+pub fn probe_leg_with(
+    height: f64,
+    joints: JointModel,
+) -> (PhysicsWorld, GranularForces, RobotDescription, RobotHandles) {
     let robots = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots");
     let robot = describe(
         &robots.join("probes/probe_leg.urdf"),
@@ -30,6 +38,7 @@ pub fn probe_leg(height: f64) -> (PhysicsWorld, GranularForces, RobotDescription
             &mut sand,
             &Isometry3::translation(0.0, 0.0, height),
             true,
+            joints,
         )
         .unwrap();
     (world, sand, robot, handles)

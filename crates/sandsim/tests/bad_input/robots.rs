@@ -276,3 +276,28 @@ fn robot_coupling_unknown() {
         "{line}"
     );
 }
+
+#[test]
+fn robot_joints_unknown() {
+    let line = rejects(
+        "robot_joints_unknown",
+        &robot("joints = \"soft\"\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].joints",
+    );
+    assert!(
+        line.contains("soft") && line.contains("impulse") && line.contains("multibody"),
+        "{line}"
+    );
+}
+
+#[test]
+fn robot_multibody_coupling_without_a_multibody() {
+    let line = rejects(
+        "robot_multibody_coupling_without_a_multibody",
+        &robot("coupling = \"multibody\"\njoints = \"impulse\"\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].coupling",
+    );
+    assert!(line.contains("coupling = \"links\""), "{line}");
+}

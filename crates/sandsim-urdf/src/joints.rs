@@ -1,0 +1,96 @@
+//! A robot joint's state and its motor, the same for a multibody link and an
+//! impulse joint.
+//!
+//! A multibody keeps the joint's coordinate (unwrapped) and velocity; an
+//! impulse joint has only its two bodies, so its angle or slide is read from
+//! their poses (angles within (-pi, pi]) and its rate from their velocities.
+
+use nalgebra::{Isometry3, Vector3};
+use rapier3d::prelude::{GenericJoint, PhysicsWorld, RigidBodyHandle};
+use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
+
+use crate::JointHandle;
+
+/// A joint's position along its axis (rad, wrapped into (-pi, pi], for an
+/// impulse joint; unwrapped for a multibody's; m for a slide) and its rate
+/// (rad/s or m/s). `None` if the joint or its bodies are gone.
+pub(crate) fn read(world: &PhysicsWorld, handle: JointHandle, linear: bool) -> Option<(f64, f64)> {
+    match handle {
+        JointHandle::Multibody(h) => {
+            let (multibody, link) = world.multibody_joints.get(h)?;
+            let link = multibody.link(link)?;
+            let coord = if linear { 0 } else { 3 };
+            let velocity = multibody
+                .generalized_velocity()
+                .get(link.assembly_id())
+                .copied()
+                .unwrap_or(0.0);
+            Some((link.joint().coords()[coord] as f64, velocity as f64))
+        }
+        JointHandle::Impulse(h) => {
+            let joint = world.impulse_joints.get(h)?;
+            let b1 = world.bodies.get(joint.body1())?;
+            let b2 = world.bodies.get(joint.body2())?;
+            let frame1: Isometry3<f64> = isometry_from_rapier(b1.position())
+                * isometry_from_rapier(&joint.data.local_frame1);
+            let frame2: Isometry3<f64> = isometry_from_rapier(b2.position())
+                * isometry_from_rapier(&joint.data.local_frame2);
+            // The joint's axis is its frames' x (rapier's URDF loader puts it there).
+            let axis = frame1.rotation * Vector3::x();
+            let relative = frame1.inverse() * frame2;
+            if linear {
+                // The slide: frame 2's origin in frame 1; its rate, the
+                // velocity of that point on body 2 relative to body 1.
+                let at = frame2.translation.vector;
+                let velocity_at = |b: &rapier3d::prelude::RigidBody| {
+                    let com = vector_from_rapier(b.center_of_mass());
+                    vector_from_rapier(b.linvel())
+                        + vector_from_rapier(b.angvel()).cross(&(at - com))
+                };
+                let rate = (velocity_at(b2) - velocity_at(b1)).dot(&axis);
+                Some((relative.translation.vector.x, rate))
+            } else {
+                let q = relative.rotation.quaternion();
+                // q and -q are one rotation: the angle in (-pi, pi].
+                let (x, w) = if q.w < 0.0 { (-q.i, -q.w) } else { (q.i, q.w) };
+                let angle = 2.0 * x.atan2(w);
+                let rate =
+                    (vector_from_rapier(b2.angvel()) - vector_from_rapier(b1.angvel())).dot(&axis);
+                Some((angle, rate))
+            }
+        }
+    }
+}
+
+/// Hands the joint's description to `edit` (to set its motor) and returns the
+/// rigid body of its child link (to wake it), or `None` if it is gone.
+pub(crate) fn edit(
+    world: &mut PhysicsWorld,
+    handle: JointHandle,
+    edit: impl FnOnce(&mut GenericJoint),
+) -> Option<RigidBodyHandle> {
+    match handle {
+        JointHandle::Multibody(h) => {
+            let (multibody, link) = world.multibody_joints.get_mut(h)?;
+            let link = multibody.link_mut(link)?;
+            edit(&mut link.joint.data);
+            Some(link.rigid_body_handle())
+        }
+        JointHandle::Impulse(h) => {
+            let joint = world.impulse_joints.get_mut(h, false)?;
+            edit(&mut joint.data);
+            Some(joint.body2())
+        }
+    }
+}
+
+/// `angle` wrapped into (-pi, pi].
+pub(crate) fn wrapped(angle: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let w = angle - two_pi * (angle / two_pi).round();
+    if w <= -std::f64::consts::PI {
+        w + two_pi
+    } else {
+        w
+    }
+}

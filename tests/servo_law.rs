@@ -1,0 +1,99 @@
+//! A robot's servo follows the PD law of its gains, whichever joint model
+//! simulates it: the hexapod's hip, its base fixed and the gravity all but
+//! off, answers a step of its target as `I q'' = k (q_ref - q) - c q'` does,
+//! with `I` the leg's inertia about the hip from the URDF (rapier's multibody
+//! adds 0.1 N m s/rad of damping to every joint unless told otherwise).
+use sandsim_acceptance::{repo, robot_scene};
+use sandsim_scene::model::{ControllerSpec, Coupling, JointModel, Vec3};
+use sandsim_scene::Sim;
+use sandsim_urdf::actuators::Command;
+use sandsim_urdf::urdf_rs;
+
+/// The target step, rad: the reference reaches it within one step (the
+/// hips' velocity limit is 12 rad/s, 1.2e-3 rad in 0.1 ms).
+const STEP: f64 = 1e-3;
+
+/// The left front hip's angle (rad) at each of `times` (s) after its target
+/// steps by [`STEP`] at t = 0, the other joints holding.
+fn step_response(joints: JointModel, dt: f64, times: &[f64]) -> Vec<f64> {
+    let mut scene = robot_scene("hexapod", dt, 1.0);
+    scene.robots[0].position = Vec3([0.0, 0.0, 5.0]);
+    scene.robots[0].fixed = true;
+    // The scene format asks for a gravity along -z; 1e-9 m/s^2 is none.
+    scene.simulation.gravity = Vec3([0.0, 0.0, -1e-9]);
+    scene.robots[0].controller = ControllerSpec::default();
+    scene.robots[0].joints = joints;
+    scene.robots[0].coupling = Coupling::Links;
+    let mut sim = Sim::build(&scene).unwrap_or_else(|e| panic!("{e}"));
+    let hip = sim.robots()[0].joint_index("hip_lf").unwrap();
+    let target = Command::Position {
+        position: STEP,
+        velocity: 0.0,
+    };
+    assert!(sim.robots_mut()[0].override_joint(hip, target));
+    times
+        .iter()
+        .map(|&t| {
+            while sim.time() < t - 0.5 * dt {
+                sim.step().unwrap();
+            }
+            sim.joint_states(0)[hip].position
+        })
+        .collect()
+}
+
+/// The closed form of the overdamped servo's step response, rad.
+fn exact(times: &[f64]) -> Vec<f64> {
+    let urdf = urdf_rs::read_file(repo().join("robots/hexapod/hexapod.urdf")).unwrap();
+    let leg = urdf.links.iter().find(|l| l.name == "leg_lf").unwrap();
+    let (m, [x, _, z]) = (leg.inertial.mass.value, leg.inertial.origin.xyz.0);
+    // The hip turns about the link's y axis through its origin.
+    let inertia = leg.inertial.inertia.iyy + m * (x * x + z * z);
+    let gains = robot_scene("hexapod", 1e-3, 1.0).robots[0].gains;
+    let (k, c) = (gains.stiffness, gains.damping);
+    let root = ((c / inertia).powi(2) - 4.0 * k / inertia).sqrt();
+    let (s1, s2) = ((-c / inertia + root) / 2.0, (-c / inertia - root) / 2.0);
+    times
+        .iter()
+        .map(|t| STEP * (1.0 - (s2 * (s1 * t).exp() - s1 * (s2 * t).exp()) / (s2 - s1)))
+        .collect()
+}
+
+/// Each joint model's error at each time, in units of the step.
+fn errors(joints: JointModel, dt: f64, times: &[f64], exact: &[f64]) -> Vec<f64> {
+    let got = step_response(joints, dt, times);
+    let errors: Vec<f64> = got.iter().zip(exact).map(|(q, e)| (q - e) / STEP).collect();
+    let urad = |q: &[f64]| {
+        q.iter()
+            .map(|x| format!("{:.2}", x * 1e6))
+            .collect::<Vec<_>>()
+    };
+    eprintln!(
+        "{joints:?} at dt {dt}: {:?} urad against {:?}, errors {errors:+.4?} of the step",
+        urad(&got),
+        urad(exact)
+    );
+    errors
+}
+
+#[test]
+fn the_hip_servo_follows_the_pd_law_of_its_gains() {
+    let times = [0.005, 0.01, 0.02, 0.05];
+    let exact = exact(&times);
+    let largest = |e: Vec<f64>| e.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    // The multibody converges to the law at first order (implicit Euler):
+    // measured at most 0.94 % of the step at 1 ms and 0.10 % at 0.1 ms.
+    // With rapier's default joint damping it was 7 % behind at 50 ms at both.
+    let coarse = largest(errors(JointModel::Multibody, 1e-3, &times, &exact));
+    let fine = largest(errors(JointModel::Multibody, 1e-4, &times, &exact));
+    assert!(coarse < 0.02, "multibody at 1 ms: {coarse}");
+    assert!(fine < 0.003, "multibody at 0.1 ms: {fine}");
+    // Impulse joints lag by some 1.5 % of the step at every dt (measured
+    // 1.65 % at 1 ms, 1.55 % at 0.1 ms): the joint's locked axes are soft
+    // constraints in rapier's solver, and the leg, whose centre of mass is
+    // off the hip axis, moves them a little. A bound of 2.5 % holds both.
+    for dt in [1e-3, 1e-4] {
+        let e = largest(errors(JointModel::Impulse, dt, &times, &exact));
+        assert!(e < 0.025, "impulse joints at {dt} s: {e}");
+    }
+}
