@@ -38,7 +38,7 @@ fn held_together_the_hexapod_converges_faster_and_its_feet_do_not_ring() {
         "distance at 1 ms against {fine:.4} m at 0.25 ms: coupled {coupled:.4} m ({e_coupled:.3}), \
          links {alone:.4} m ({e_alone:.3}); stance force std {coupled_std:.2} N against {alone_std:.2} N"
     );
-    // Measured 2.4 % coupled against 11.2 % alone: the bound 3 % keeps the
+    // Measured 2.1 % coupled against 11.2 % alone: the bound 3 % keeps the
     // gain, and half the other's error says which is better.
     assert!(e_coupled < 0.03, "coupled: {e_coupled}");
     assert!(

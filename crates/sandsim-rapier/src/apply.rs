@@ -46,7 +46,9 @@ impl GranularForces {
     /// [`couple_multibody`](Self::couple_multibody) are held and clamped
     /// together, each with the mobility the multibody gives it (a
     /// wrench on one foot moves the whole robot), instead of each with its
-    /// own mass. Their free twist is predicted with the same mobility. See
+    /// own mass. Their free twist is predicted with the same mobility and
+    /// with the push of the multibody's force-based motors over the step:
+    /// set the motors' targets for the step before calling it. See
     /// `docs/plugin.md`.
     pub fn apply_with_multibodies(
         &mut self,

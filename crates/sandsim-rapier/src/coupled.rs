@@ -8,7 +8,7 @@ use rapier3d::prelude::{MultibodyIndex, MultibodyJointSet, RigidBodySet};
 use sandsim_law::Wrench;
 
 use crate::adapter::{vector_from_rapier, vector_to_rapier};
-use crate::couple::{halves, six, solve, Foot, JointSpace};
+use crate::couple::{halves, servo_push, six, solve, Foot, JointSpace};
 use crate::handover::set_user_wrench;
 use crate::predict::{Before, Step, Twist};
 use crate::tracked::{Group, JointMemory};
@@ -19,6 +19,8 @@ pub(crate) struct Coupling {
     multibody: MultibodyIndex,
     /// Its generalised velocity now.
     velocity: DVector<f64>,
+    /// Its servos' explicit generalised impulse over this step.
+    push: DVector<f64>,
     /// Per link, the impulse the sand gives it within this step (N s, N m s).
     delivered: Vec<Vector6<f64>>,
     /// Its joint-space operators; `None` while every link is surely above
@@ -38,10 +40,11 @@ impl Coupling {
     /// ([`GranularForces::couple_multibody`]), with their free twists.
     ///
     /// The free motion is predicted in joint space: the generalised force
-    /// of everything but the sand and the servos' damping over the last step,
-    /// `f dt = (M + C)(q' - q'_before) + C q'_before - Q_before` (`Q` the sand's
-    /// generalised impulse), is taken to act again, so that
-    /// `q'_free = q' + (M + C)^-1 (f dt - C q')`, and each link's free twist is
+    /// of everything but the sand and the servos over the last step,
+    /// `f dt = (M + C)(q' - q'_before) + C q'_before - Q_before - s_before`
+    /// (`Q` the sand's generalised impulse, `s` the servos' push,
+    /// [`servo_push`]), is taken to act again with this step's push, so that
+    /// `q'_free = q' + (M + C)^-1 (f dt + s - C q')`, and each link's free twist is
     /// `J_i q'_free` (`(M + C)^-1` times the mobility's safety factor, as in
     /// the solve, so that rest stays the fixed point). The damping is left
     /// out of the extrapolation because it follows the velocity step by
@@ -102,9 +105,12 @@ impl Coupling {
                 multibody.generalized_velocity().iter().map(|&x| x as f64),
             );
             let delivered = vec![Vector6::zeros(); groups_of_links.len()];
-            let remembered = memory
-                .iter()
-                .find(|mem| mem.multibody == m && mem.velocity.len() == velocity.len());
+            let push = servo_push(multibody, step);
+            let remembered = memory.iter().find(|mem| {
+                mem.multibody == m
+                    && mem.velocity.len() == velocity.len()
+                    && mem.push.len() == velocity.len()
+            });
             let free_velocity = match (remembered, &joints) {
                 (Some(mem), Some(joints)) => {
                     let change = &velocity - &mem.velocity;
@@ -112,8 +118,12 @@ impl Coupling {
                         change.len(),
                         change.iter().zip(&joints.servo).map(|(d, c)| d * c),
                     );
+                    // The servos' push changes with their targets: last
+                    // step's is replaced by this step's.
+                    let pushed = &push - &mem.push;
+                    let s = joints.safety_factor();
                     joints
-                        .velocity_change(damped + &mem.impulse)
+                        .velocity_change(damped + &mem.impulse - pushed / s)
                         .map(|dv| &velocity + &change - dv)
                 }
                 _ => None,
@@ -147,6 +157,7 @@ impl Coupling {
             couplings.push(Coupling {
                 multibody: m,
                 velocity,
+                push,
                 delivered,
                 joints,
                 groups: groups_of_links,
@@ -199,6 +210,7 @@ impl GranularForces {
                 multibody: coupling.multibody,
                 velocity: coupling.velocity.clone(),
                 impulse,
+                push: coupling.push.clone(),
             })
         };
         if coupling.feet.is_empty() {

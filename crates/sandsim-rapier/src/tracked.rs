@@ -61,4 +61,7 @@ pub(crate) struct JointMemory {
     pub(crate) velocity: DVector<f64>,
     /// The generalised impulse the sand delivered over the last step.
     pub(crate) impulse: DVector<f64>,
+    /// The servos' explicit generalised impulse over the last step
+    /// ([`servo_push`](crate::couple::servo_push)).
+    pub(crate) push: DVector<f64>,
 }

@@ -54,6 +54,43 @@ pub(crate) fn mobility_safety(substeps: f64) -> f64 {
     }
 }
 
+/// The explicit part of the generalised impulse a multibody's force-based
+/// servos give over the coming step, from their targets now (N m s or N s
+/// per degree of freedom): `dt (k (q_ref + v_ref h - q) + c v_ref)`, bounded
+/// by the servo's force limit, for a servo of stiffness `k`, damping `c`,
+/// target `(q_ref, v_ref)` at coordinate `q` (`h` the substep). The rest of
+/// the servo's impulse, `-(c + k h) dt q'_end`, is the implicit damping `C`
+/// of [`JointSpace`]. Set the motors before the plugin's `apply` for this to
+/// be the coming step's.
+pub(crate) fn servo_push(multibody: &Multibody, step: &Step) -> DVector<f64> {
+    let ndofs = multibody.ndofs();
+    let mut push = DVector::zeros(ndofs);
+    for link in multibody.links() {
+        let joint = link.joint();
+        let data = &joint.data;
+        let coords = joint.coords();
+        let mut dof = link.assembly_id();
+        for (axis, &coord) in coords.iter().enumerate() {
+            if (data.locked_axes.bits() >> axis) & 1 == 1 {
+                continue;
+            }
+            if (data.motor_axes.bits() >> axis) & 1 == 1 && dof < ndofs {
+                let motor = &data.motors[axis];
+                if motor.model == MotorModel::ForceBased {
+                    let (c, k) = (motor.damping as f64, motor.stiffness as f64);
+                    let (q_ref, v_ref) = (motor.target_pos as f64, motor.target_vel as f64);
+                    let q = coord as f64;
+                    let force = k * (q_ref + v_ref * step.substep - q) + c * v_ref;
+                    let limit = motor.max_force as f64;
+                    push[dof] = step.dt * force.clamp(-limit, limit);
+                }
+            }
+            dof += 1;
+        }
+    }
+    push
+}
+
 /// How some of a multibody's tracked links move under impulses on them.
 pub(crate) struct Mobility {
     n: usize,
@@ -148,6 +185,11 @@ impl JointSpace {
 
     fn square(ndofs: usize, rows: usize, columns: usize) -> bool {
         ndofs > 0 && rows == ndofs && columns == ndofs
+    }
+
+    /// The factor [`mobility_safety`] of this step.
+    pub fn safety_factor(&self) -> f64 {
+        self.safety
     }
 
     /// `(M + C)^-1 x` times [`mobility_safety`]: the change of the

@@ -1,5 +1,6 @@
 //! The mobility against rapier itself: an impulse on one link of a
-//! multibody changes each link's twist by `A_ij p`.
+//! multibody changes each link's twist by `A_ij p`, and a servo's target
+//! changes its velocity by `(M + C)^-1` times its push.
 //!
 //! A link's twist is read from the multibody's generalised velocity (`J q'`):
 //! after a step, rapier's rigid bodies of a multibody still carry the
@@ -13,6 +14,17 @@ use super::*;
 /// A 2 kg base and a 0.1 kg leg on a revolute hip (axis y), at rest,
 /// no gravity; the hip's servo with damping `c` (N m s/rad).
 fn world(c: f32) -> (PhysicsWorld, RigidBodyHandle, RigidBodyHandle) {
+    servo_world(0.0, 0.0, 0.0, c)
+}
+
+/// As [`world`], the hip's servo with stiffness `k` (N m/rad) and damping
+/// `c` following the target angle `q_ref` (rad) at `v_ref` (rad/s).
+fn servo_world(
+    q_ref: f32,
+    v_ref: f32,
+    k: f32,
+    c: f32,
+) -> (PhysicsWorld, RigidBodyHandle, RigidBodyHandle) {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
     world.integration_parameters.dt = 1e-3;
@@ -41,12 +53,16 @@ fn world(c: f32) -> (PhysicsWorld, RigidBodyHandle, RigidBodyHandle) {
     let mut hip = RevoluteJointBuilder::new(Vector::Y)
         .local_anchor1(Vector::new(0.15, 0.12, 0.0))
         .local_anchor2(Vector::new(0.0, 0.0, 0.08));
-    if c > 0.0 {
+    if c > 0.0 || k > 0.0 {
         hip = hip
             .motor_model(MotorModel::ForceBased)
-            .motor_velocity(0.0, c);
+            .motor(q_ref, v_ref, k, c);
     }
-    world.multibody_joints.insert(base, leg, hip, true).unwrap();
+    let handle = world.multibody_joints.insert(base, leg, hip, true).unwrap();
+    // No passive joint damping, as in sandsim's robots (rapier's default is
+    // 0.1 N m s/rad on every angular coordinate).
+    let (multibody, _) = world.multibody_joints.get_mut(handle).unwrap();
+    multibody.damping_mut().fill(0.0);
     // One step so that rapier has its mass matrix and Jacobians.
     world.step();
     (world, base, leg)
@@ -189,5 +205,52 @@ fn the_prediction_and_the_mobility_are_one_operator() {
         // Two orders of the same f64 sums: 1e-12 of the response.
         let error = (Vector6::from_fn(|r, _| by_prediction[r]) - by_blocks).norm();
         assert!(error <= 1e-12 * by_blocks.norm(), "link {k}: {error}");
+    }
+}
+
+#[test]
+fn at_one_substep_the_servos_push_and_damping_are_rapiers_step() {
+    // The hexapod's gains, the target 0.05 rad ahead and moving at 2 rad/s:
+    // over a step rapier changes q' by (M + C)^-1 (push - C q'), from rest
+    // and again once the leg moves (safety factor taken out).
+    let (mut world, base, leg) = servo_world(0.05, 2.0, 20.0, 0.5);
+    world.integration_parameters.num_solver_iterations = 1;
+    let link = world.multibody_joints.rigid_body_link(leg).unwrap();
+    let m = link.multibody;
+    let velocity = |world: &PhysicsWorld| {
+        let mb = world.multibody_joints.get_multibody(m).unwrap();
+        nalgebra::DVector::<f64>::from_iterator(
+            mb.ndofs(),
+            mb.generalized_velocity().iter().map(|&x| x as f64),
+        )
+    };
+    for step in 0..3 {
+        let (_, _, joints) = joint_space(&world, base, leg);
+        let mb = world.multibody_joints.get_multibody(m).unwrap();
+        let push = servo_push(mb, &Step::new(&world.integration_parameters, Vector::ZERO));
+        let before = velocity(&world);
+        let damping = nalgebra::DVector::<f64>::from_iterator(
+            before.len(),
+            before.iter().zip(&joints.servo).map(|(v, c)| v * c),
+        );
+        let predicted = joints.velocity_change(push - damping).unwrap() / joints.safety_factor();
+        world.step();
+        let change = velocity(&world) - before;
+        // Measured 4.9e-4, 2.0e-3 and 5.6e-3 of the change (the hip's 0.83,
+        // 0.43 and 0.19 rad/s each within 2.3e-4 rad/s): what is left is the
+        // turning leg's Coriolis force, which the test leaves out (the plugin
+        // takes it from the last step). Without the push the prediction
+        // would miss the whole change.
+        let error = (&change - &predicted).norm() / change.norm();
+        let hip = change.len() - 1;
+        eprintln!(
+            "step {step}: error {error:.2e}, hip {:.6} against {:.6} rad/s",
+            change[hip], predicted[hip]
+        );
+        assert!(change.norm() > 1e-3, "step {step}: the servo moved nothing");
+        assert!(
+            error < 1e-2,
+            "step {step}: {error} ({change} against {predicted})"
+        );
     }
 }

@@ -90,7 +90,7 @@ pub enum Coupling {
     Links,
     /// All feet of the robot together, each with the mobility the whole
     /// robot gives it (`sandsim_rapier::GranularForces::couple_multibody`,
-    /// `docs/plugin.md`): the hexapod's distance 3.4 % off at 1 ms and no
+    /// `docs/plugin.md`): the hexapod's distance 3.1 % off at 1 ms and no
     /// ringing; the quadruped's light two-joint legs still ring at 1 ms with
     /// it (its figures in `docs/convergence/`).
     Multibody,

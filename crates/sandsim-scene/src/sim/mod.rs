@@ -139,10 +139,15 @@ impl Sim {
         &mut self.robots
     }
 
-    /// One step: the granular forces, the robots' commands, rapier's step.
-    /// A body or robot that reaches a non-finite state stops it with an error.
+    /// One step: the robots' commands, the granular forces, rapier's step
+    /// (the servos' targets first: the plugin predicts the feet's motion
+    /// with the servos' push over the coming step). A body or robot that
+    /// reaches a non-finite state stops it with an error.
     pub fn step(&mut self) -> Result<(), SimError> {
         let started_at = self.time();
+        for r in &mut self.robots {
+            r.command(started_at, &mut self.world, self.dt);
+        }
         self.sand.apply_with_multibodies(
             &mut self.world.bodies,
             &self.world.colliders,
@@ -150,9 +155,6 @@ impl Sim {
             &self.world.integration_parameters,
             self.world.gravity,
         );
-        for r in &mut self.robots {
-            r.command(started_at, &mut self.world, self.dt);
-        }
         self.world.step();
         self.steps_taken += 1;
         let time = self.time();
