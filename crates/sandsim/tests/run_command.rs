@@ -171,7 +171,7 @@ fn a_robot_world_reports_each_robot_and_writes_its_foot_forces() {
     assert_eq!(robot["name"], "quadruped");
     let f = |k: &str| robot[k].as_f64().unwrap_or_else(|| panic!("{k}: {robot}"));
     assert!((f("mass") - 2.32).abs() < 1e-9, "the URDF's inertials");
-    // 3.5 s of trot at two strides a second: measured 1.45 m.
+    // 3.5 s of trot at two strides a second: measured 1.48 m.
     assert!(
         f("distance") > 0.5 && f("mean_speed") > 0.5 / 3.5,
         "{robot}"
@@ -204,4 +204,33 @@ fn a_robot_world_reports_each_robot_and_writes_its_foot_forces() {
         "every step and the start, plus the header"
     );
     assert!(out.join("feet_quadruped.svg").exists());
+}
+
+#[test]
+fn a_scene_named_without_its_folder_finds_its_robot_from_the_current_folder_up() {
+    // A copy of the hexapod world, 10 steps long, in a folder under the
+    // workspace's target/: `sandsim run world.toml` from that folder finds
+    // robots/hexapod/ above it (it once looked only in "").
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bare_scene_name");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let world = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
+    let text = std::fs::read_to_string(world).unwrap();
+    let short = text.replace("duration = 5.0", "duration = 0.01");
+    assert_ne!(short, text, "the world's duration line moved");
+    std::fs::write(dir.join("world.toml"), short).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .args(["run", "world.toml", "--json", "--out", "out"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(summary["steps"], 10);
+    assert_eq!(summary["robots"][0]["name"], "hexapod");
 }

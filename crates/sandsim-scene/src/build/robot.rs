@@ -54,7 +54,13 @@ pub(crate) fn describe_robot(
     taken: &mut HashSet<String>,
 ) -> Result<DescribedRobot, SceneError> {
     let place = Place::new(&scene.file, checked.field());
-    let dir = scene.folder();
+    // A scene named without a folder lies in the current one, whose
+    // ancestors are searched too.
+    let dir = match scene.folder() {
+        d if d.as_os_str().is_empty() => Path::new("."),
+        d => d,
+    };
+    let dir = &std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
     let urdf = find(dir, &r.urdf).ok_or_else(|| {
         place.at(
             "urdf",
