@@ -318,13 +318,17 @@ impl GranularForces {
         // From here on the law and the hold see the free twist.
         let (v_free, w) = (twist.v_free, twist.w_free);
         let still = nalgebra::Vector3::zeros();
-        let inertia = dynamic.then(|| BodyInertia::of(body));
+        // The body's own inertia (a pseudo-inverse by SVD) serves its hold
+        // and the drag's split; a coupled link without drag is held by its
+        // multibody's mobility instead and does without it.
+        let needs_inertia = dynamic && (self.split.is_some() || coupled.is_none());
+        let inertia = needs_inertia.then(|| BodyInertia::of(body));
         let Scratch { shares, extra, .. } = scratch;
         let evaluated = match (&self.split, &inertia) {
             (Some((quasi, drag)), Some(inertia)) => quasi_static_and_drag(
                 &mut eval, quasi, drag, inertia, &twist, step, &g, shares, extra,
             ),
-            (_, Some(_)) => eval.at(&self.medium, &v_free, &w, ahead, &still, shares),
+            _ if dynamic => eval.at(&self.medium, &v_free, &w, ahead, &still, shares),
             // Kinematic: the law at the current pose and velocity.
             _ => eval.at(&self.medium, &v_free, &w, 0.0, &still, shares),
         };

@@ -212,43 +212,49 @@ impl JointSpace {
         let ndofs = l.nrows();
         // Y_j by rows (a row of six per degree of freedom), link after link
         // in one buffer: the forward substitution for all six right-hand
-        // sides at once (a fifth fewer of the hexapod's instructions here
-        // than nalgebra's column solves).
-        let mut ys: Vec<Vector6<f64>> = Vec::with_capacity(links.len() * ndofs);
+        // sides at once, on plain arrays (nalgebra's column solves and
+        // indexing cost several times the arithmetic here).
+        let mut ys: Vec<[f64; 6]> = Vec::with_capacity(links.len() * ndofs);
         for &j in links {
             let jt = &self.jacobians_t[j];
             let start = ys.len();
             for i in 0..ndofs {
-                let mut y = Vector6::from_fn(|c, _| jt[(i, c)]);
+                let mut y: [f64; 6] = std::array::from_fn(|c| jt[(i, c)]);
                 for (k, row) in ys[start..].iter().enumerate() {
-                    y.axpy(-l[(i, k)], row, 1.0);
+                    let a = -l[(i, k)];
+                    for (y, x) in y.iter_mut().zip(row) {
+                        *y += a * x;
+                    }
                 }
-                ys.push(y / l[(i, i)]);
+                let d = l[(i, i)];
+                ys.push(y.map(|y| y / d));
             }
         }
         let rows = |a: usize| &ys[a * ndofs..(a + 1) * ndofs];
         let n = links.len();
         let mut blocks = vec![Matrix6::zeros(); n * n];
+        let mut finite = true;
         for a in 0..n {
             for b in a..n {
                 // A_ab = sum over rows k of y_ak y_bk^T (exactly symmetric for a = b).
                 let mut sum = [[0.0; 6]; 6];
                 for (ya, yb) in rows(a).iter().zip(rows(b)) {
-                    for (column, y) in sum.iter_mut().zip(yb.iter()) {
-                        for (x, r) in column.iter_mut().zip(ya.iter()) {
+                    for (column, y) in sum.iter_mut().zip(yb) {
+                        for (x, r) in column.iter_mut().zip(ya) {
                             *x += r * y;
                         }
                     }
                 }
-                let block = Matrix6::from_fn(|r, c| sum[c][r] * self.safety);
+                // Checked on the plain arrays: a matrix's iterator costs
+                // more than the sums.
+                let columns = sum.map(|column| column.map(|x| x * self.safety));
+                finite &= columns.iter().flatten().all(|x| x.is_finite());
+                let block = Matrix6::from_fn(|r, c| columns[c][r]);
                 blocks[b * n + a] = block.transpose();
                 blocks[a * n + b] = block;
             }
         }
-        blocks
-            .iter()
-            .all(|b| b.iter().all(|x| x.is_finite()))
-            .then_some(Mobility { n, blocks })
+        finite.then_some(Mobility { n, blocks })
     }
 }
 
