@@ -63,6 +63,11 @@ fn exact(times: &[f64]) -> Vec<f64> {
 fn errors(joints: JointModel, dt: f64, times: &[f64], exact: &[f64]) -> Vec<f64> {
     let got = step_response(joints, dt, times);
     let errors: Vec<f64> = got.iter().zip(exact).map(|(q, e)| (q - e) / STEP).collect();
+    // A NaN would pass every bound below (the largest error ignores it).
+    assert!(
+        errors.iter().all(|e| e.is_finite()),
+        "{got:?} against {exact:?}"
+    );
     let urad = |q: &[f64]| {
         q.iter()
             .map(|x| format!("{:.2}", x * 1e6))

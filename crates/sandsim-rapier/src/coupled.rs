@@ -8,7 +8,7 @@ use rapier3d::prelude::{MultibodyIndex, MultibodyJointSet, RigidBodySet};
 use sandsim_law::Wrench;
 
 use crate::adapter::{vector_from_rapier, vector_to_rapier};
-use crate::couple::{halves, servo_push, six, solve, Foot, JointSpace};
+use crate::couple::{halves, six, solve, Foot, JointSpace, Servos};
 use crate::handover::set_user_wrench;
 use crate::predict::{Before, Step, Twist};
 use crate::tracked::{Group, JointMemory};
@@ -43,10 +43,11 @@ impl Coupling {
     /// of everything but the sand and the servos over the last step,
     /// `f dt = (M + C)(q' - q'_before) + C q'_before - Q_before - s_before`
     /// (`Q` the sand's generalised impulse, `s` the servos' push,
-    /// [`servo_push`]), is taken to act again with this step's push, so that
+    /// [`Servos`]), is taken to act again with this step's push, so that
     /// `q'_free = q' + (M + C)^-1 (f dt + s - C q')`, and each link's free twist is
     /// `J_i q'_free` (`(M + C)^-1` times the mobility's safety factor, as in
-    /// the solve, so that rest stays the fixed point). The damping is left
+    /// the solve, so that rest stays the fixed point; the change of the push,
+    /// which is known, without it). The damping is left
     /// out of the extrapolation because it follows the velocity step by
     /// step: extrapolated, a servo that damps a
     /// light link strongly (`C` a third of its inertia or more) makes the
@@ -89,8 +90,9 @@ impl Coupling {
                 continue;
             };
             let ids: Vec<usize> = links.iter().map(|&(_, l)| l).collect();
+            let servos = Servos::of(multibody, step);
             let joints = if links.iter().any(|&(g, _)| near(g)) {
-                let Some(joints) = JointSpace::of(multibody, &ids, step) else {
+                let Some(joints) = JointSpace::of(multibody, &ids, step, &servos.damping) else {
                     continue;
                 };
                 Some(joints)
@@ -105,7 +107,7 @@ impl Coupling {
                 multibody.generalized_velocity().iter().map(|&x| x as f64),
             );
             let delivered = vec![Vector6::zeros(); groups_of_links.len()];
-            let push = servo_push(multibody, step);
+            let push = servos.push;
             let remembered = memory.iter().find(|mem| {
                 mem.multibody == m
                     && mem.velocity.len() == velocity.len()

@@ -62,6 +62,6 @@ pub(crate) struct JointMemory {
     /// The generalised impulse the sand delivered over the last step.
     pub(crate) impulse: DVector<f64>,
     /// The servos' explicit generalised impulse over the last step
-    /// ([`servo_push`](crate::couple::servo_push)).
+    /// ([`Servos`](crate::couple::Servos)).
     pub(crate) push: DVector<f64>,
 }

@@ -188,7 +188,11 @@ impl Actuators {
 
     /// Hands every command to rapier's joint motors for the next step of
     /// `dt` seconds (s). Everything goes through the motors, none through
-    /// user forces, so it composes with the granular forces in any order. A
+    /// user forces. Call it every step, before the granular plugin's
+    /// `apply_with_multibodies` (which predicts a coupled robot's motion with
+    /// the servos' targets of the step; an impulse joint's angle is unwrapped
+    /// against its position here, so it must not turn half a turn between
+    /// calls). A
     /// command with a non-finite number is refused: the joint holds where it
     /// is (and [`Actuators::refused`] counts it); `dt` must be positive.
     pub fn apply(&mut self, world: &mut PhysicsWorld, dt: f64) {

@@ -122,7 +122,7 @@ impl RobotDescription {
                 // would damp by that much more than their gains say, and the
                 // base's free rotation would be damped too. The URDF gives
                 // no damping, so there is none.
-                if let Some(joint) = h.joints.iter().find_map(|j| j.joint) {
+                for joint in h.joints.iter().filter_map(|j| j.joint) {
                     if let Some((multibody, _)) = world.multibody_joints.get_mut(joint) {
                         multibody.damping_mut().fill(0.0);
                     }

@@ -208,20 +208,27 @@ fn a_robot_world_reports_each_robot_and_writes_its_foot_forces() {
 
 #[test]
 fn a_scene_named_without_its_folder_finds_its_robot_from_the_current_folder_up() {
-    // A copy of the hexapod world, 10 steps long, in a folder under the
-    // workspace's target/: `sandsim run world.toml` from that folder finds
-    // robots/hexapod/ above it (it once looked only in "").
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bare_scene_name");
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let world = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../worlds/hexapod.toml");
-    let text = std::fs::read_to_string(world).unwrap();
+    // A copy of the hexapod world, 10 steps long, in worlds/ of a scratch
+    // folder with a copy of robots/hexapod/ beside it: `sandsim run
+    // world.toml` from worlds/ finds the robot one folder up (it once
+    // looked only in "", the bare name's folder).
+    let root = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bare_scene_name");
+    let _ = std::fs::remove_dir_all(&root);
+    let (worlds, robot) = (root.join("worlds"), root.join("robots/hexapod"));
+    std::fs::create_dir_all(&worlds).unwrap();
+    std::fs::create_dir_all(&robot).unwrap();
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for file in std::fs::read_dir(repo.join("robots/hexapod")).unwrap() {
+        let file = file.unwrap().path();
+        std::fs::copy(&file, robot.join(file.file_name().unwrap())).unwrap();
+    }
+    let text = std::fs::read_to_string(repo.join("worlds/hexapod.toml")).unwrap();
     let short = text.replace("duration = 5.0", "duration = 0.01");
     assert_ne!(short, text, "the world's duration line moved");
-    std::fs::write(dir.join("world.toml"), short).unwrap();
+    std::fs::write(worlds.join("world.toml"), short).unwrap();
     let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
         .args(["run", "world.toml", "--json", "--out", "out"])
-        .current_dir(&dir)
+        .current_dir(&worlds)
         .output()
         .unwrap();
     assert_eq!(

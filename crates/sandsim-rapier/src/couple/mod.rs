@@ -18,9 +18,12 @@
 //! kinetic energy, so the sweep never adds energy to the free motion.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
-use rapier3d::prelude::{MotorModel, Multibody};
+use rapier3d::prelude::Multibody;
 
 use crate::predict::Step;
+
+mod servo;
+pub(crate) use servo::Servos;
 
 /// Block Gauss-Seidel sweeps at most; a robot's feet settle in a few tens
 /// (the sweep stops once no impulse changes by more than 1e-12 of the largest).
@@ -42,7 +45,7 @@ const SWEEPS: usize = 100;
 /// +3.1 to +3.4 % of the 1/16 ms value, against +5.4 % at 2).
 ///
 /// Over several substeps rapier treats the servos within the step in ways
-/// the model leaves out (5-7 % on the test's leg at 4 substeps) and the
+/// the model leaves out (2.6 % on the test's leg at 4 substeps) and the
 /// quadruped's shanks swing at 1 and 1.5: taken twice as mobile, a link is
 /// stable while the truth stays within 8/3 of the model, at the price of
 /// settling at about half the error per step.
@@ -52,43 +55,6 @@ pub(crate) fn mobility_safety(substeps: f64) -> f64 {
     } else {
         2.0
     }
-}
-
-/// The explicit part of the generalised impulse a multibody's force-based
-/// servos give over the coming step, from their targets now (N m s or N s
-/// per degree of freedom): `dt (k (q_ref + v_ref h - q) + c v_ref)`, bounded
-/// by the servo's force limit, for a servo of stiffness `k`, damping `c`,
-/// target `(q_ref, v_ref)` at coordinate `q` (`h` the substep). The rest of
-/// the servo's impulse, `-(c + k h) dt q'_end`, is the implicit damping `C`
-/// of [`JointSpace`]. Set the motors before the plugin's `apply` for this to
-/// be the coming step's.
-pub(crate) fn servo_push(multibody: &Multibody, step: &Step) -> DVector<f64> {
-    let ndofs = multibody.ndofs();
-    let mut push = DVector::zeros(ndofs);
-    for link in multibody.links() {
-        let joint = link.joint();
-        let data = &joint.data;
-        let coords = joint.coords();
-        let mut dof = link.assembly_id();
-        for (axis, &coord) in coords.iter().enumerate() {
-            if (data.locked_axes.bits() >> axis) & 1 == 1 {
-                continue;
-            }
-            if (data.motor_axes.bits() >> axis) & 1 == 1 && dof < ndofs {
-                let motor = &data.motors[axis];
-                if motor.model == MotorModel::ForceBased {
-                    let (c, k) = (motor.damping as f64, motor.stiffness as f64);
-                    let (q_ref, v_ref) = (motor.target_pos as f64, motor.target_vel as f64);
-                    let q = coord as f64;
-                    let force = k * (q_ref + v_ref * step.substep - q) + c * v_ref;
-                    let limit = motor.max_force as f64;
-                    push[dof] = step.dt * force.clamp(-limit, limit);
-                }
-            }
-            dof += 1;
-        }
-    }
-    push
 }
 
 /// How some of a multibody's tracked links move under impulses on them.
@@ -119,12 +85,18 @@ impl JointSpace {
     /// kinematic links (whose rows rapier removes) or if a Jacobian is not
     /// finite.
     ///
-    /// A force-based servo with stiffness `k` and damping `c` resists a change
-    /// of its joint's velocity within the step as an implicit damper does:
-    /// over `N` substeps of `h` it adds `(N + 1)/(2N) (c + k h) dt` to the
-    /// joint's diagonal of `M` (the exact response of `N` backward-Euler
-    /// substeps to a constant force, to first order in `c dt / M`).
-    pub fn of(multibody: &Multibody, links: &[usize], step: &Step) -> Option<JointSpace> {
+    /// `damping` is the servos' `C` ([`Servos::damping`]): a force-based
+    /// servo with stiffness `k` and damping `c` resists a change of its
+    /// joint's velocity within the step as an implicit damper does, over `N`
+    /// substeps of `h` by `(N + 1)/(2N) (c + k h) dt` on the joint's diagonal
+    /// of `M` (the exact response of `N` backward-Euler substeps to a
+    /// constant force, to first order in `c dt / M`).
+    pub fn of(
+        multibody: &Multibody,
+        links: &[usize],
+        step: &Step,
+        damping: &[f64],
+    ) -> Option<JointSpace> {
         let ndofs = multibody.ndofs();
         // rapier keeps M as its LU factors: M = P^-1 L U.
         let (p, l, u) = multibody.inv_augmented_mass().clone().unpack();
@@ -136,24 +108,9 @@ impl JointSpace {
         let mut m = product(&l, &u);
         p.inv_permute_rows(&mut m);
         let substeps = (step.dt / step.substep).round().max(1.0);
-        let weight = (substeps + 1.0) / (2.0 * substeps) * step.dt;
-        let mut servo = vec![0.0; ndofs];
-        for link in multibody.links() {
-            let data = &link.joint().data;
-            let mut dof = link.assembly_id();
-            for axis in 0..6 {
-                if (data.locked_axes.bits() >> axis) & 1 == 1 {
-                    continue;
-                }
-                if (data.motor_axes.bits() >> axis) & 1 == 1 {
-                    let motor = &data.motors[axis];
-                    if motor.model == MotorModel::ForceBased && dof < ndofs {
-                        let (c, k) = (motor.damping as f64, motor.stiffness as f64);
-                        servo[dof] = weight * (c + k * step.substep).max(0.0);
-                    }
-                }
-                dof += 1;
-            }
+        let servo = damping.to_vec();
+        if servo.len() != ndofs {
+            return None;
         }
         for (i, d) in servo.iter().enumerate() {
             m[(i, i)] += d;

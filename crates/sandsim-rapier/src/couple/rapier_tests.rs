@@ -14,16 +14,18 @@ use super::*;
 /// A 2 kg base and a 0.1 kg leg on a revolute hip (axis y), at rest,
 /// no gravity; the hip's servo with damping `c` (N m s/rad).
 fn world(c: f32) -> (PhysicsWorld, RigidBodyHandle, RigidBodyHandle) {
-    servo_world(0.0, 0.0, 0.0, c)
+    servo_world(0.0, 0.0, 0.0, c, f32::MAX)
 }
 
 /// As [`world`], the hip's servo with stiffness `k` (N m/rad) and damping
-/// `c` following the target angle `q_ref` (rad) at `v_ref` (rad/s).
+/// `c` following the target angle `q_ref` (rad) at `v_ref` (rad/s), within
+/// `max_force` (N m).
 fn servo_world(
     q_ref: f32,
     v_ref: f32,
     k: f32,
     c: f32,
+    max_force: f32,
 ) -> (PhysicsWorld, RigidBodyHandle, RigidBodyHandle) {
     let mut world = PhysicsWorld::new();
     world.gravity = Vector::ZERO;
@@ -56,7 +58,8 @@ fn servo_world(
     if c > 0.0 || k > 0.0 {
         hip = hip
             .motor_model(MotorModel::ForceBased)
-            .motor(q_ref, v_ref, k, c);
+            .motor(q_ref, v_ref, k, c)
+            .motor_max_force(max_force);
     }
     let handle = world.multibody_joints.insert(base, leg, hip, true).unwrap();
     // No passive joint damping, as in sandsim's robots (rapier's default is
@@ -106,12 +109,9 @@ fn joint_space(
         .unwrap()
         .multibody;
     let step = Step::new(&world.integration_parameters, Vector::ZERO);
-    let joints = JointSpace::of(
-        world.multibody_joints.get_multibody(m).unwrap(),
-        &ids,
-        &step,
-    )
-    .unwrap();
+    let multibody = world.multibody_joints.get_multibody(m).unwrap();
+    let servos = Servos::of(multibody, &step);
+    let joints = JointSpace::of(multibody, &ids, &step, &servos.damping).unwrap();
     (m, ids, joints)
 }
 
@@ -145,8 +145,8 @@ fn errors(c: f32, substeps: usize) -> [f64; 2] {
 fn at_one_substep_the_mobility_is_rapiers_step() {
     // Without a servo, with a light one and with the hexapod's damping
     // (0.5 N m s/rad against the leg's ~7e-4 kg m^2 about the hip): rapier's
-    // f32 arithmetic and nothing else (measured 1e-7 on the base, 2e-5 on
-    // the leg; bound 1e-4).
+    // f32 arithmetic and nothing else (measured 1.4e-7 to 1.7e-7 on the
+    // base, 2.0e-5 on the leg; bound 1e-4).
     for c in [0.0, 0.05, 0.5] {
         let e = errors(c, 1);
         assert!(e.iter().all(|&e| e < 1e-4), "c {c}: {e:?}");
@@ -154,13 +154,15 @@ fn at_one_substep_the_mobility_is_rapiers_step() {
 }
 
 #[test]
-fn over_four_substeps_the_mobility_is_within_eight_percent() {
-    // Rapier's substeps update the mass matrix and the servos within the
-    // step, which the model does not: measured 1.0 % on the base and 5.3 % on
-    // the leg without a servo, 1.0 % and 7.0 % with the hexapod's damping.
+fn over_four_substeps_the_mobility_is_within_five_percent() {
+    // Rapier's substeps update the servos within the step, which the model
+    // does not: measured 3e-5 without a servo, 4e-4 on the leg with a light
+    // one and 0.34 % on the base, 2.6 % on the leg with the hexapod's damping
+    // (1.0 % and 5.3 to 7.0 % while the test world kept rapier's default
+    // joint damping of 0.1 N m s/rad). Bound 5 %, twice the largest.
     for c in [0.0, 0.05, 0.5] {
         let e = errors(c, 4);
-        assert!(e.iter().all(|&e| e < 0.08), "c {c}: {e:?}");
+        assert!(e.iter().all(|&e| e < 0.05), "c {c}: {e:?}");
     }
 }
 
@@ -213,7 +215,7 @@ fn at_one_substep_the_servos_push_and_damping_are_rapiers_step() {
     // The hexapod's gains, the target 0.05 rad ahead and moving at 2 rad/s:
     // over a step rapier changes q' by (M + C)^-1 (push - C q'), from rest
     // and again once the leg moves (safety factor taken out).
-    let (mut world, base, leg) = servo_world(0.05, 2.0, 20.0, 0.5);
+    let (mut world, base, leg) = servo_world(0.05, 2.0, 20.0, 0.5, f32::MAX);
     world.integration_parameters.num_solver_iterations = 1;
     let link = world.multibody_joints.rigid_body_link(leg).unwrap();
     let m = link.multibody;
@@ -227,7 +229,7 @@ fn at_one_substep_the_servos_push_and_damping_are_rapiers_step() {
     for step in 0..3 {
         let (_, _, joints) = joint_space(&world, base, leg);
         let mb = world.multibody_joints.get_multibody(m).unwrap();
-        let push = servo_push(mb, &Step::new(&world.integration_parameters, Vector::ZERO));
+        let push = Servos::of(mb, &Step::new(&world.integration_parameters, Vector::ZERO)).push;
         let before = velocity(&world);
         let damping = nalgebra::DVector::<f64>::from_iterator(
             before.len(),
@@ -251,6 +253,53 @@ fn at_one_substep_the_servos_push_and_damping_are_rapiers_step() {
         assert!(
             error < 1e-2,
             "step {step}: {error} ({change} against {predicted})"
+        );
+    }
+}
+
+#[test]
+fn a_servo_at_its_force_limit_pushes_with_the_limit_and_does_not_damp() {
+    // The target a radian ahead asks for 20 N m; the limit is 2 N m, then
+    // 0 (a free joint). rapier's step changes q' by M^-1 times the limit's
+    // impulse, which is the model's push with no damping.
+    for limit in [2.0, 0.0] {
+        let (mut world, base, leg) = servo_world(1.0, 0.0, 20.0, 0.5, limit);
+        world.integration_parameters.num_solver_iterations = 1;
+        let step = Step::new(&world.integration_parameters, Vector::ZERO);
+        let m = world
+            .multibody_joints
+            .rigid_body_link(leg)
+            .unwrap()
+            .multibody;
+        let mb = world.multibody_joints.get_multibody(m).unwrap();
+        let servos = Servos::of(mb, &step);
+        let hip = servos.push.len() - 1;
+        assert_eq!(servos.push[hip], limit as f64 * step.dt, "limit {limit}");
+        assert!(servos.damping.iter().all(|&d| d == 0.0), "limit {limit}");
+        let (_, _, joints) = joint_space(&world, base, leg);
+        let velocity = |world: &PhysicsWorld| {
+            let mb = world.multibody_joints.get_multibody(m).unwrap();
+            nalgebra::DVector::<f64>::from_iterator(
+                mb.ndofs(),
+                mb.generalized_velocity().iter().map(|&x| x as f64),
+            )
+        };
+        let before = velocity(&world);
+        let predicted =
+            joints.velocity_change(servos.push.clone()).unwrap() / joints.safety_factor();
+        world.step();
+        let change = velocity(&world) - before;
+        // What is left is the turning leg's Coriolis force (the world's
+        // first step set it turning), as in the test above: measured 1.5e-4
+        // of the change at 2 N m, 0 for the free joint. Bound 1e-3.
+        let error = (&change - &predicted).norm();
+        eprintln!(
+            "limit {limit} N m: hip {:.6} against {:.6} rad/s",
+            change[hip], predicted[hip]
+        );
+        assert!(
+            error <= 1e-3 * change.norm(),
+            "limit {limit}: {change} against {predicted}"
         );
     }
 }
