@@ -94,6 +94,15 @@ fn twists(world: &PhysicsWorld, m: MultibodyIndex, links: &[usize]) -> Vec<Vecto
         .collect()
 }
 
+/// Multibody `m`'s generalised velocity, f64.
+fn generalised_velocity(world: &PhysicsWorld, m: MultibodyIndex) -> nalgebra::DVector<f64> {
+    let mb = world.multibody_joints.get_multibody(m).unwrap();
+    nalgebra::DVector::from_iterator(
+        mb.ndofs(),
+        mb.generalized_velocity().iter().map(|&x| x as f64),
+    )
+}
+
 /// The world's multibody, its two links' ids (base, leg) and their
 /// joint-space operators over the coming step.
 fn joint_space(
@@ -219,13 +228,7 @@ fn at_one_substep_the_servos_push_and_damping_are_rapiers_step() {
     world.integration_parameters.num_solver_iterations = 1;
     let link = world.multibody_joints.rigid_body_link(leg).unwrap();
     let m = link.multibody;
-    let velocity = |world: &PhysicsWorld| {
-        let mb = world.multibody_joints.get_multibody(m).unwrap();
-        nalgebra::DVector::<f64>::from_iterator(
-            mb.ndofs(),
-            mb.generalized_velocity().iter().map(|&x| x as f64),
-        )
-    };
+    let velocity = |world: &PhysicsWorld| generalised_velocity(world, m);
     for step in 0..3 {
         let (_, _, joints) = joint_space(&world, base, leg);
         let mb = world.multibody_joints.get_multibody(m).unwrap();
@@ -277,13 +280,7 @@ fn a_servo_at_its_force_limit_pushes_with_the_limit_and_does_not_damp() {
         assert_eq!(servos.push[hip], limit as f64 * step.dt, "limit {limit}");
         assert!(servos.damping.iter().all(|&d| d == 0.0), "limit {limit}");
         let (_, _, joints) = joint_space(&world, base, leg);
-        let velocity = |world: &PhysicsWorld| {
-            let mb = world.multibody_joints.get_multibody(m).unwrap();
-            nalgebra::DVector::<f64>::from_iterator(
-                mb.ndofs(),
-                mb.generalized_velocity().iter().map(|&x| x as f64),
-            )
-        };
+        let velocity = |world: &PhysicsWorld| generalised_velocity(world, m);
         let before = velocity(&world);
         let predicted =
             joints.velocity_change(servos.push.clone()).unwrap() / joints.safety_factor();
