@@ -90,9 +90,9 @@ impl Coupling {
                 continue;
             };
             let ids: Vec<usize> = links.iter().map(|&(_, l)| l).collect();
-            let servos = Servos::of(multibody, step);
+            let Servos { push, damping } = Servos::of(multibody, step);
             let joints = if links.iter().any(|&(g, _)| near(g)) {
-                let Some(joints) = JointSpace::of(multibody, &ids, step, &servos.damping) else {
+                let Some(joints) = JointSpace::of(multibody, &ids, step, damping) else {
                     continue;
                 };
                 Some(joints)
@@ -107,12 +107,10 @@ impl Coupling {
                 multibody.generalized_velocity().iter().map(|&x| x as f64),
             );
             let delivered = vec![Vector6::zeros(); groups_of_links.len()];
-            let push = servos.push;
-            let remembered = memory.iter().find(|mem| {
-                mem.multibody == m
-                    && mem.velocity.len() == velocity.len()
-                    && mem.push.len() == velocity.len()
-            });
+            // A memory's push has as many entries as its velocity.
+            let remembered = memory
+                .iter()
+                .find(|mem| mem.multibody == m && mem.velocity.len() == velocity.len());
             let free_velocity = match (remembered, &joints) {
                 (Some(mem), Some(joints)) => {
                     let change = &velocity - &mem.velocity;
@@ -200,7 +198,8 @@ impl GranularForces {
         bodies: &mut RigidBodySet,
         step: &Step,
     ) -> Option<JointMemory> {
-        let memory = |coupling: &Coupling| {
+        // The last use of the coupling: its vectors move into the memory.
+        let memory = |coupling: &mut Coupling| {
             let mut impulse = DVector::zeros(coupling.velocity.len());
             // Without operators no link was in the sand: no impulse.
             if let Some(joints) = &coupling.joints {
@@ -210,9 +209,9 @@ impl GranularForces {
             }
             Some(JointMemory {
                 multibody: coupling.multibody,
-                velocity: coupling.velocity.clone(),
+                velocity: std::mem::take(&mut coupling.velocity),
                 impulse,
-                push: coupling.push.clone(),
+                push: std::mem::take(&mut coupling.push),
             })
         };
         if coupling.feet.is_empty() {

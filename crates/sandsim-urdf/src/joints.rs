@@ -7,7 +7,7 @@
 
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::{GenericJoint, PhysicsWorld, RigidBodyHandle};
-use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
+use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
 
 use crate::JointHandle;
 
@@ -41,12 +41,9 @@ pub(crate) fn read(world: &PhysicsWorld, handle: JointHandle, linear: bool) -> O
             if linear {
                 // The slide: frame 2's origin in frame 1; its rate, the
                 // velocity of that point on body 2 relative to body 1.
-                let at = frame2.translation.vector;
-                let velocity_at = |b: &rapier3d::prelude::RigidBody| {
-                    let com = vector_from_rapier(b.center_of_mass());
-                    vector_from_rapier(b.linvel())
-                        + vector_from_rapier(b.angvel()).cross(&(at - com))
-                };
+                let at = vector_to_rapier(&frame2.translation.vector);
+                let velocity_at =
+                    |b: &rapier3d::prelude::RigidBody| vector_from_rapier(b.velocity_at_point(at));
                 let rate = (velocity_at(b2) - velocity_at(b1)).dot(&axis);
                 Some((relative.translation.vector.x, rate))
             } else {

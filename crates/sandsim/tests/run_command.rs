@@ -6,14 +6,19 @@ use std::process::Command;
 
 /// `sandsim run WORLD --json --out OUT`, which must succeed; its JSON summary.
 fn run_json(world: &Path, out: &Path) -> serde_json::Value {
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .arg("run")
+    let mut run = Command::new(env!("CARGO_BIN_EXE_sandsim"));
+    run.arg("run")
         .arg(world)
         .arg("--json")
         .arg("--out")
-        .arg(out)
-        .output()
-        .unwrap();
+        .arg(out);
+    summary_of(&mut run)
+}
+
+/// Runs `command` (a `sandsim run ... --json`), which must succeed; its
+/// JSON summary.
+fn summary_of(command: &mut Command) -> serde_json::Value {
+    let run = command.output().unwrap();
     assert_eq!(
         run.status.code(),
         Some(0),
@@ -226,18 +231,11 @@ fn a_scene_named_without_its_folder_finds_its_robot_from_the_current_folder_up()
     let short = text.replace("duration = 5.0", "duration = 0.01");
     assert_ne!(short, text, "the world's duration line moved");
     std::fs::write(worlds.join("world.toml"), short).unwrap();
-    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .args(["run", "world.toml", "--json", "--out", "out"])
-        .current_dir(&worlds)
-        .output()
-        .unwrap();
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
+    let summary = summary_of(
+        Command::new(env!("CARGO_BIN_EXE_sandsim"))
+            .args(["run", "world.toml", "--json", "--out", "out"])
+            .current_dir(&worlds),
     );
-    let summary: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     assert_eq!(summary["steps"], 10);
     assert_eq!(summary["robots"][0]["name"], "hexapod");
 }

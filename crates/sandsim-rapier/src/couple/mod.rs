@@ -95,7 +95,7 @@ impl JointSpace {
         multibody: &Multibody,
         links: &[usize],
         step: &Step,
-        damping: &[f64],
+        damping: Vec<f64>,
     ) -> Option<JointSpace> {
         let ndofs = multibody.ndofs();
         // rapier keeps M as its LU factors: M = P^-1 L U.
@@ -108,7 +108,7 @@ impl JointSpace {
         let mut m = product(&l, &u);
         p.inv_permute_rows(&mut m);
         let substeps = (step.dt / step.substep).round().max(1.0);
-        let servo = damping.to_vec();
+        let servo = damping;
         if servo.len() != ndofs {
             return None;
         }

@@ -120,7 +120,7 @@ fn joint_space(
     let step = Step::new(&world.integration_parameters, Vector::ZERO);
     let multibody = world.multibody_joints.get_multibody(m).unwrap();
     let servos = Servos::of(multibody, &step);
-    let joints = JointSpace::of(multibody, &ids, &step, &servos.damping).unwrap();
+    let joints = JointSpace::of(multibody, &ids, &step, servos.damping).unwrap();
     (m, ids, joints)
 }
 
