@@ -30,7 +30,7 @@ fn held_together_the_hexapod_converges_faster_and_its_feet_do_not_ring() {
     let (fine, _) = walk(Coupling::Multibody, 2.5e-4);
     let (alone, alone_std) = walk(Coupling::Links, 1e-3);
     // Both couplings are one model as dt -> 0; the coupled one is the
-    // nearer to it at every step, so its 0.25 ms distance (0.8 % from its
+    // nearer to it at every step, so its 0.25 ms distance (0.4 % from its
     // 1/16 ms one, docs/convergence/) is the reference for both.
     let error = |d: f64| (d - fine).abs() / fine;
     let (e_coupled, e_alone) = (error(coupled), error(alone));
@@ -38,14 +38,15 @@ fn held_together_the_hexapod_converges_faster_and_its_feet_do_not_ring() {
         "distance at 1 ms against {fine:.4} m at 0.25 ms: coupled {coupled:.4} m ({e_coupled:.3}), \
          links {alone:.4} m ({e_alone:.3}); stance force std {coupled_std:.2} N against {alone_std:.2} N"
     );
-    // Measured 2.1 % coupled against 11.2 % alone: the bound 3 % keeps the
-    // gain, and half the other's error says which is better.
-    assert!(e_coupled < 0.03, "coupled: {e_coupled}");
+    // Measured 0.4 % coupled against 13.8 % alone: the bound 1 % is the
+    // spread of the fine steps themselves (0.4 %, docs/convergence/) with
+    // a margin, and half the other's error says which is better.
+    assert!(e_coupled < 0.01, "coupled: {e_coupled}");
     assert!(
         e_coupled < 0.5 * e_alone,
         "coupled {e_coupled}, alone {e_alone}"
     );
-    // Measured 2.0 N against 18.9 N (the 27 Hz ringing): below 4 N, and
+    // Measured 1.8 N against 18.9 N (the 27 Hz ringing): below 4 N, and
     // below a third of the other.
     assert!(coupled_std < 4.0, "coupled std {coupled_std} N");
     assert!(

@@ -3,14 +3,16 @@
 //! predicted with the multibody's mobility, and the impulses solved and
 //! applied once every link's law is known.
 
-use nalgebra::{DVector, Vector3, Vector6};
-use rapier3d::prelude::{MultibodyIndex, MultibodyJointSet, RigidBodySet};
+use nalgebra::{DVector, Point3, Vector3, Vector6};
+use rapier3d::prelude::{ColliderSet, MultibodyIndex, MultibodyJointSet, RigidBodySet};
 use sandsim_law::Wrench;
 
-use crate::adapter::{vector_from_rapier, vector_to_rapier};
+use crate::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
 use crate::couple::{halves, six, solve, Foot, JointSpace, Servos};
+use crate::evaluate::BodyEvaluator;
 use crate::handover::set_user_wrench;
 use crate::predict::{Before, Step, Twist};
+use crate::stats::PluginStats;
 use crate::tracked::{Group, JointMemory};
 use crate::tracking::GranularForces;
 
@@ -196,6 +198,7 @@ impl GranularForces {
         coupling: &mut Coupling,
         groups: &mut [Group],
         bodies: &mut RigidBodySet,
+        colliders: &ColliderSet,
         step: &Step,
     ) -> Option<JointMemory> {
         // The last use of the coupling: its vectors move into the memory.
@@ -232,11 +235,45 @@ impl GranularForces {
             })
             .collect();
         let links: Vec<usize> = coupling.feet.iter().map(|&(k, _)| k).collect();
+        // The law of foot `i` for a twist of its link, at the pose it was
+        // evaluated at (a new direction, so new leading facets).
+        let mut counted = PluginStats::default();
+        let mut law_at = |i: usize, twist: &Vector6<f64>| {
+            let group = &groups[coupling.groups[coupling.feet[i].0]];
+            let body = bodies.get(group.body)?;
+            let mut eval = BodyEvaluator {
+                tracked: &self.tracked,
+                colliders,
+                members: &group.members,
+                world_from_body: isometry_from_rapier(body.position()),
+                com: Point3::from(vector_from_rapier(body.mass_properties().world_com)),
+                v: coupling.twists[coupling.feet[i].0].v,
+                options: self.options,
+                counted: PluginStats::default(),
+            };
+            let (v, w) = halves(twist);
+            let mut shares = Vec::new();
+            let law = eval.at(
+                &self.medium,
+                &v,
+                &w,
+                step.ahead,
+                &Vector3::zeros(),
+                &mut shares,
+            );
+            counted.merge(&eval.counted);
+            counted.leading_evaluations += eval.counted.law_evaluations;
+            law.filter(Wrench::is_finite)
+                .map(|law| six(&law.force, &law.torque))
+        };
         let impulses = coupling
             .joints
             .as_ref()
             .and_then(|joints| joints.among(&links))
-            .and_then(|mobility| solve(&mobility, &feet, step.dt));
+            .and_then(|mobility| {
+                solve(&mobility, &feet, step.dt, self.leading_rounds, &mut law_at)
+            });
+        self.stats.merge(&counted);
         let feet_of_coupling = std::mem::take(&mut coupling.feet);
         for (i, (k, law)) in feet_of_coupling.iter().enumerate() {
             let group = &mut groups[coupling.groups[*k]];
@@ -262,21 +299,31 @@ impl GranularForces {
                 self.reject(group, body, true);
                 continue;
             }
-            // The read-back: each collider's share of the law, scaled by
-            // how much of the law's force the link got.
-            let f2 = law.force.norm_squared();
-            let scale = if f2 > 0.0 {
-                (force.dot(&law.force) / f2).max(0.0)
-            } else {
-                0.0
-            };
-            for &i in &group.members {
-                let t = &mut self.tracked[i];
+            // The read-back: a link of one tracked collider reads what it
+            // got; of several, each collider's share of the first law,
+            // scaled by how much of that law's force the link got.
+            if let [only] = group.members[..] {
+                let t = &mut self.tracked[only];
                 t.last = t.share.map(|s| Wrench {
-                    force: s.force * scale,
-                    torque: s.torque * scale,
+                    force,
+                    torque: applied.torque_about(&s.point),
                     point: s.point,
                 });
+            } else {
+                let f2 = law.force.norm_squared();
+                let scale = if f2 > 0.0 {
+                    (force.dot(&law.force) / f2).max(0.0)
+                } else {
+                    0.0
+                };
+                for &i in &group.members {
+                    let t = &mut self.tracked[i];
+                    t.last = t.share.map(|s| Wrench {
+                        force: s.force * scale,
+                        torque: s.torque * scale,
+                        point: s.point,
+                    });
+                }
             }
             group.forced = set_user_wrench(body, &applied);
             let twist = &coupling.twists[*k];

@@ -27,6 +27,10 @@ pub struct PluginStats {
     pub joint_spaces: u64,
     /// Evaluations of the law (one per collider and evaluation).
     pub law_evaluations: u64,
+    /// Of those, a coupled foot's law asked again at its end-of-step twist
+    /// ([`GranularForces::set_leading_rounds`](crate::GranularForces::set_leading_rounds)),
+    /// one per foot and round.
+    pub leading_evaluations: u64,
     /// Evaluations of the inertial drag term: per collider and step in the
     /// sand, one for the end-velocity estimate and at least three for the
     /// impulse over the step (more where a face enters the sand); none while
@@ -49,6 +53,7 @@ impl PluginStats {
     /// Adds the evaluation counters of `other` (not the body counts).
     pub(crate) fn merge(&mut self, other: &PluginStats) {
         self.law_evaluations += other.law_evaluations;
+        self.leading_evaluations += other.leading_evaluations;
         self.drag_evaluations += other.drag_evaluations;
         self.quasi_static_facets += other.quasi_static_facets;
         self.drag_facets += other.drag_facets;

@@ -38,6 +38,8 @@ pub struct GranularForces {
     pub(crate) options: EvalOptions,
     /// What each coupled multibody did over the last step (see `coupled`).
     pub(crate) joint_memory: Vec<crate::tracked::JointMemory>,
+    /// Rounds of a coupled foot's law asked again at its end-of-step twist.
+    pub(crate) leading_rounds: usize,
 }
 
 /// Buffers reused by every step (no allocation per step once warm).
@@ -72,6 +74,7 @@ impl GranularForces {
             coupled: Vec::new(),
             options: EvalOptions::default(),
             joint_memory: Vec::new(),
+            leading_rounds: crate::couple::LEADING_ROUNDS,
         }
     }
 
@@ -82,6 +85,22 @@ impl GranularForces {
         self.options = options;
         // Another kernel rounds differently: no body reuses a wrench of the old one.
         self.invalidate();
+    }
+
+    /// How many times a coupled foot's law is asked again, within a step,
+    /// at the twist the foot ends the step with
+    /// ([`couple_multibody`](Self::couple_multibody); default 2).
+    ///
+    /// The law's wrench depends on the direction a foot moves. Taken once,
+    /// at the foot's free twist, a foot that the sand stops in some
+    /// directions but not in others is resisted as if it still moved the
+    /// free way: on the hexapod world that is a first-order error, +3.1 % on
+    /// its distance at 1 ms against 1/16 ms. With two rounds each foot gets
+    /// the impulse of least kinetic energy among the combinations of the
+    /// laws found (0.0 %, at about twice the law's cost; docs/plugin.md).
+    /// Zero keeps the single evaluation.
+    pub fn set_leading_rounds(&mut self, rounds: usize) {
+        self.leading_rounds = rounds;
     }
 
     /// The medium.

@@ -1,6 +1,6 @@
 //! The feet of one multibody held together: how a wrench on one tracked link
-//! moves every other (the multibody's mobility at its links), and the hold
-//! and clamp of all its links in the sand solved at once.
+//! moves every other (the multibody's mobility at its links), and the
+//! impulses of all its links in the sand solved at once (`solve`).
 //!
 //! A link of a robot is not a free body: a wrench on a foot moves the whole
 //! robot, and the other feet with it. Judged with the link's own mass, the
@@ -12,22 +12,23 @@
 //! implicit), and the links' impulses are found together by block
 //! Gauss-Seidel: each link in turn is held (its twist brought to zero given
 //! the others' impulses) if its law wrench can dissipate that twist's kinetic
-//! energy within the step, and otherwise gets its law wrench scaled so that it
-//! cannot reverse the twist, exactly the single-body rule of `hold` with the
-//! 6x6 effective inertia `A_ii^-1`. Each block step lowers the multibody's
-//! kinetic energy, so the sweep never adds energy to the free motion.
+//! energy within the step, and otherwise gets the impulse of least kinetic
+//! energy among the medium's impulses found so far: the law's, scaled so
+//! that it cannot reverse the twist, and the combinations of the laws found
+//! when the law is asked again at the twist the link ends the step with
+//! (`hull`). Each block step lowers the multibody's kinetic energy, so the
+//! sweep never adds energy to the free motion.
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 use rapier3d::prelude::Multibody;
 
 use crate::predict::Step;
 
+mod hull;
 mod servo;
+mod solve;
 pub(crate) use servo::Servos;
-
-/// Block Gauss-Seidel sweeps at most; a robot's feet settle in a few tens
-/// (the sweep stops once no impulse changes by more than 1e-12 of the largest).
-const SWEEPS: usize = 100;
+pub(crate) use solve::{solve, Foot, LEADING_ROUNDS};
 
 /// The factor by which the mobility (and the velocity change the prediction
 /// uses, `JointSpace::velocity_change`) is taken larger than the model
@@ -271,280 +272,6 @@ pub(crate) fn halves(x: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
         Vector3::new(x[0], x[1], x[2]),
         Vector3::new(x[3], x[4], x[5]),
     )
-}
-
-/// A link in the sand: the law's wrench on it (force, torque about its
-/// centre of mass) and its free twist at the end of the step.
-pub(crate) struct Foot {
-    /// Index of the link in the mobility.
-    pub link: usize,
-    /// The law's wrench, N and N m.
-    pub law: Vector6<f64>,
-    /// The free twist, m/s and rad/s.
-    pub free: Vector6<f64>,
-}
-
-/// The impulses (N s, N m s about each centre of mass) the sand gives the
-/// `feet` of one multibody over a step of `dt` (s): zero for every link of
-/// the mobility not among them. Returns `None` if the solve is not finite.
-pub(crate) fn solve(mobility: &Mobility, feet: &[Foot], dt: f64) -> Option<Vec<Vector6<f64>>> {
-    let mut impulses = vec![Vector6::zeros(); mobility.len()];
-    if feet.is_empty() || dt <= 0.0 {
-        return Some(impulses);
-    }
-    let masses: Vec<Matrix6<f64>> = feet
-        .iter()
-        .map(|f| pseudo_inverse(mobility.block(f.link, f.link)))
-        .collect();
-    for _ in 0..SWEEPS {
-        let mut change: f64 = 0.0;
-        let mut largest: f64 = 0.0;
-        for (foot, mass) in feet.iter().zip(&masses) {
-            let own = impulses[foot.link];
-            // The twist this link would end the step with, given the others.
-            let u = foot.free + mobility.response(foot.link, &impulses)
-                - mobility.block(foot.link, foot.link) * own;
-            let next = resist(
-                mobility.block(foot.link, foot.link),
-                mass,
-                &foot.law,
-                &u,
-                dt,
-            );
-            change = change.max((next - own).amax());
-            largest = largest.max(next.amax());
-            impulses[foot.link] = next;
-        }
-        if !change.is_finite() {
-            return None;
-        }
-        if change <= 1e-12 * largest {
-            break;
-        }
-    }
-    // The sweep's fixed point lowers the kinetic energy of the free motion
-    // in practice; so that it does in every case, the impulses are scaled
-    // back (by the factor that minimises the energy, never above 1) if they
-    // would raise it.
-    let (gain, quad) = energy_terms(mobility, feet, &impulses);
-    if gain + 0.5 * quad > 0.0 {
-        let scale = if gain < 0.0 && quad > 0.0 {
-            (-gain / quad).min(1.0)
-        } else {
-            0.0
-        };
-        for p in &mut impulses {
-            *p *= scale;
-        }
-    }
-    impulses
-        .iter()
-        .all(|p| p.iter().all(|x| x.is_finite()))
-        .then_some(impulses)
-}
-
-/// The two terms of the change of kinetic energy that `impulses` give the
-/// free motion of `feet`, `sum_i u_i . p_i` and `p . A p` (J, in the
-/// multibody's joint-space metric): the change is the first plus half the
-/// second.
-fn energy_terms(mobility: &Mobility, feet: &[Foot], impulses: &[Vector6<f64>]) -> (f64, f64) {
-    let gain: f64 = feet.iter().map(|f| f.free.dot(&impulses[f.link])).sum();
-    let quad: f64 = (0..mobility.len())
-        .map(|i| impulses[i].dot(&mobility.response(i, impulses)))
-        .sum();
-    (gain, quad)
-}
-
-/// The change of kinetic energy that `impulses` give the free motion of `feet`, J.
-#[cfg(test)]
-fn energy_change(mobility: &Mobility, feet: &[Foot], impulses: &[Vector6<f64>]) -> f64 {
-    let (gain, quad) = energy_terms(mobility, feet, impulses);
-    gain + 0.5 * quad
-}
-
-/// The single-link rule of `hold` with the 6x6 mobility `a` (and its
-/// pseudo-inverse `mass`): the impulse that stops the twist `u` if the law's
-/// wrench `law` can dissipate its kinetic energy within `dt`, else the law's
-/// impulse scaled so that it cannot carry the twist past zero.
-fn resist(
-    a: &Matrix6<f64>,
-    mass: &Matrix6<f64>,
-    law: &Vector6<f64>,
-    u: &Vector6<f64>,
-    dt: f64,
-) -> Vector6<f64> {
-    // Components below f32's smallest normal number are left alone: rapier
-    // cannot apply so small a change exactly (see `hold`).
-    let u = u.map(|x| {
-        if x.abs() < f32::MIN_POSITIVE as f64 {
-            0.0
-        } else {
-            x
-        }
-    });
-    let j = law * dt;
-    let needed = u.dot(&(mass * u));
-    let available = -u.dot(&j);
-    if needed > 0.0 && available >= needed {
-        return -(mass * u);
-    }
-    let quad = j.dot(&(a * j));
-    if quad.is_nan() || quad <= 0.0 {
-        return Vector6::zeros();
-    }
-    (available / quad).clamp(0.0, 1.0) * j
-}
-
-/// The pseudo-inverse of a symmetric positive semi-definite 6x6 matrix:
-/// directions it does not move (eigenvalues below 1e-9 of the largest) get
-/// no inertia.
-fn pseudo_inverse(a: &Matrix6<f64>) -> Matrix6<f64> {
-    let sym = (a + a.transpose()) * 0.5;
-    // A link of a free-floating robot moves every way: its mobility is
-    // positive definite and Cholesky inverts it at a tenth of the cost of
-    // the eigendecomposition. Only if that fails (or is ill-conditioned
-    // beyond 1e9) do the directions it cannot move need sorting out.
-    if let Some(c) = sym.cholesky() {
-        let diag = c.l_dirty().diagonal();
-        let (lo, hi) = (diag.min(), diag.max());
-        if lo > 0.0 && hi * hi < 1e9 * lo * lo {
-            return c.inverse();
-        }
-    }
-    let eigen = sym.symmetric_eigen();
-    let top = eigen.eigenvalues.amax();
-    let mut out = Matrix6::zeros();
-    if !(top > 0.0 && top.is_finite()) {
-        return out;
-    }
-    for k in 0..6 {
-        let l = eigen.eigenvalues[k];
-        if l > 1e-9 * top {
-            let v = eigen.eigenvectors.column(k);
-            out += (v * v.transpose()) / l;
-        }
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Two feet on one body of mass `m` (no rotation, feet at its centre of
-    /// mass): each foot's impulse moves both alike.
-    fn two_feet_on(m: f64) -> Mobility {
-        let mut a = Matrix6::zeros();
-        for k in 0..3 {
-            a[(k, k)] = 1.0 / m;
-        }
-        // Rotation a thousand times stiffer: these tests are about translation.
-        for k in 3..6 {
-            a[(k, k)] = 1e-3 / m;
-        }
-        Mobility::from_blocks(2, vec![a; 4])
-    }
-
-    #[test]
-    fn two_feet_that_can_hold_a_falling_body_stop_it_together() {
-        // 5 kg falling at 0.1 m/s; each foot's law pushes up 300 N, far more
-        // than the 500 N s/s it takes to stop the body within 1 ms (5 kg x
-        // 0.1 m/s / 1 ms = 500 N together).
-        let mobility = two_feet_on(5.0);
-        let free = Vector6::new(0.0, 0.0, -0.1, 0.0, 0.0, 0.0);
-        let law = Vector6::new(0.0, 0.0, 300.0, 0.0, 0.0, 0.0);
-        let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
-        let dt = 1e-3;
-        let p = solve(&mobility, &feet, dt).unwrap();
-        let end = free + mobility.response(0, &p);
-        // Held: the body ends the step at rest (1e-12 m/s: the sweep's
-        // stopping rule, 1e-12 of the impulses).
-        assert!(end.norm() < 1e-12, "{end}");
-        // Together they carry exactly the momentum 0.5 N s, none of it with a
-        // pull or a sideways push.
-        let total = p[0] + p[1];
-        assert!((total[2] - 0.5).abs() < 1e-12, "{total}");
-        assert!(p.iter().all(|p| p[2] >= 0.0 && p[0] == 0.0 && p[1] == 0.0));
-    }
-
-    #[test]
-    fn feet_too_weak_to_hold_give_their_whole_law_and_never_reverse_the_body() {
-        let mobility = two_feet_on(5.0);
-        let dt = 1e-3;
-        // 1 m/s down; 100 N a foot cannot stop 5 kg in 1 ms (5000 N needed).
-        let free = Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
-        let law = Vector6::new(0.0, 0.0, 100.0, 0.0, 0.0, 0.0);
-        let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
-        let p = solve(&mobility, &feet, dt).unwrap();
-        for p in &p {
-            assert_eq!(*p, law * dt);
-        }
-        // Slow enough to be stopped by one foot alone: the two share it and
-        // the body does not bounce (ends at rest, not moving up).
-        let free = Vector6::new(0.0, 0.0, -0.01, 0.0, 0.0, 0.0);
-        let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
-        let p = solve(&mobility, &feet, dt).unwrap();
-        let end = free + mobility.response(0, &p);
-        assert!(end[2].abs() < 1e-12 && end.norm() < 1e-12, "{end}");
-    }
-
-    #[test]
-    fn the_solve_never_adds_kinetic_energy() {
-        // A coupled pair with rotation, the free twists of one motion of the
-        // pair (`u_k = A_k. q` for a generalised velocity, here A itself
-        // applied to a vector), laws in every direction: the energy change of
-        // the impulses is never positive (1e-15 J: rounding of terms near 1e-3).
-        let mut a = Matrix6::identity() * 0.2;
-        a[(0, 4)] = 0.05;
-        a[(4, 0)] = 0.05;
-        let c = Matrix6::identity() * 0.15;
-        let mobility = Mobility::from_blocks(2, vec![a, c, c, a]);
-        let dt = 1e-3;
-        let mut seed = 12345u64;
-        let mut next = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
-        for case in 0..500 {
-            let q = [0; 2].map(|_| Vector6::from_fn(|_, _| next()));
-            let free = [0, 1].map(|i| mobility.response(i, &q));
-            let scale = 10f64.powf(3.0 * next());
-            let law = [0; 2].map(|_| Vector6::from_fn(|_, _| scale * next()));
-            let feet = [
-                Foot {
-                    link: 0,
-                    law: law[0],
-                    free: free[0],
-                },
-                Foot {
-                    link: 1,
-                    law: law[1],
-                    free: free[1],
-                },
-            ];
-            let p = solve(&mobility, &feet, dt).unwrap();
-            let change = energy_change(&mobility, &feet, &p);
-            assert!(change <= 1e-15, "case {case}: energy rose by {change}");
-        }
-    }
-
-    #[test]
-    fn a_link_that_moves_one_way_only_is_held_along_it() {
-        // Mobility of rank one (a slider along z): the pseudo-inverse gives it
-        // inertia along z only, and the hold stops that motion.
-        let mut a = Matrix6::zeros();
-        a[(2, 2)] = 0.5;
-        let mass = pseudo_inverse(&a);
-        assert!((mass[(2, 2)] - 2.0).abs() < 1e-12 && mass[(0, 0)] == 0.0);
-        let mobility = Mobility::from_blocks(1, vec![a]);
-        let free = Vector6::new(0.0, 0.0, -0.01, 0.0, 0.0, 0.0);
-        let law = Vector6::new(0.0, 0.0, 100.0, 0.0, 0.0, 0.0);
-        let p = solve(&mobility, &[Foot { link: 0, law, free }], 1e-3).unwrap();
-        let end = free + mobility.response(0, &p);
-        assert!(end.norm() < 1e-15, "{end}");
-    }
 }
 
 #[cfg(test)]

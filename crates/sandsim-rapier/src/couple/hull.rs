@@ -1,0 +1,295 @@
+//! The impulse, among the convex combinations of zero and the law's impulses
+//! found so far, that leaves a link the least kinetic energy: Wolfe's
+//! minimum-norm-point algorithm in the link's mobility metric, worked in the
+//! points' weights.
+
+// Small dense systems (eight points at most) read best with indices.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{Matrix6, Vector6};
+
+/// Points a hull holds at most, zero included.
+pub(crate) const MAX_POINTS: usize = 8;
+
+/// Zero and some impulses (N s, N m s) of one link, with their Gram matrix
+/// in its mobility `A`: `gram[i][j] = p_i . A p_j`.
+pub(crate) struct Hull {
+    n: usize,
+    points: [Vector6<f64>; MAX_POINTS],
+    gram: [[f64; MAX_POINTS]; MAX_POINTS],
+    /// The weights of the last minimiser.
+    weights: [f64; MAX_POINTS],
+}
+
+impl Hull {
+    /// The hull of zero and `found` (the first `MAX_POINTS - 1` of them) for
+    /// a link of mobility `a`.
+    pub fn new(a: &Matrix6<f64>, found: &[Vector6<f64>]) -> Hull {
+        let n = (found.len() + 1).min(MAX_POINTS);
+        let mut points = [Vector6::zeros(); MAX_POINTS];
+        points[1..n].copy_from_slice(&found[..n - 1]);
+        let mut gram = [[0.0; MAX_POINTS]; MAX_POINTS];
+        for i in 1..n {
+            let ap = a * points[i];
+            for j in 1..=i {
+                let g = points[j].dot(&ap);
+                gram[i][j] = g;
+                gram[j][i] = g;
+            }
+        }
+        Hull {
+            n,
+            points,
+            gram,
+            weights: [0.0; MAX_POINTS],
+        }
+    }
+
+    /// The point of the hull that minimises the change of kinetic energy
+    /// `u . p + p . A p / 2` of a link of twist `u` (m/s, rad/s).
+    /// Starts from the last call's weights.
+    pub fn least_energy(&mut self, u: &Vector6<f64>) -> Vector6<f64> {
+        let n = self.n;
+        let mut c = [0.0; MAX_POINTS];
+        for j in 1..n {
+            c[j] = u.dot(&self.points[j]);
+        }
+        let total: f64 = self.weights.iter().sum();
+        if total.is_nan() || total <= 0.5 {
+            let start = (0..n)
+                .min_by(|&i, &j| {
+                    (c[i] + 0.5 * self.gram[i][i]).total_cmp(&(c[j] + 0.5 * self.gram[j][j]))
+                })
+                .unwrap_or(0);
+            self.weights = [0.0; MAX_POINTS];
+            self.weights[start] = 1.0;
+        }
+        wolfe(&self.gram, &c, n, &mut self.weights);
+        (1..n).fold(Vector6::zeros(), |acc, j| {
+            acc + self.points[j] * self.weights[j]
+        })
+    }
+}
+
+/// Wolfe's algorithm: the weights `w` (non-negative, summing to one) of
+/// the `n` points that minimise `c . w + w . G w / 2`, from the feasible
+/// weights `weights` (the last step's, or a vertex's).
+fn wolfe(
+    gram: &[[f64; MAX_POINTS]; MAX_POINTS],
+    c: &[f64; MAX_POINTS],
+    n: usize,
+    weights: &mut [f64; MAX_POINTS],
+) {
+    let mut corral = [false; MAX_POINTS];
+    for j in 0..n {
+        corral[j] = weights[j] > 0.0;
+    }
+    if !minor(gram, c, n, &mut corral, weights) {
+        return;
+    }
+    for _ in 0..3 * n {
+        // The gradient along each point: c_j + (G w)_j.
+        let mut g = [0.0; MAX_POINTS];
+        for j in 0..n {
+            g[j] = c[j] + (0..n).map(|k| gram[j][k] * weights[k]).sum::<f64>();
+        }
+        let at: f64 = (0..n).map(|j| weights[j] * g[j]).sum();
+        let Some(best) = (0..n).min_by(|&i, &j| g[i].total_cmp(&g[j])) else {
+            break;
+        };
+        if at - g[best] <= 1e-12 * (at.abs() + g[best].abs()) || corral[best] {
+            break;
+        }
+        corral[best] = true;
+        if !minor(gram, c, n, &mut corral, weights) {
+            return;
+        }
+    }
+}
+
+/// Wolfe's minor cycle: the corral's affine minimiser, reached from
+/// `weights` by moving back into the corral's hull (and dropping points)
+/// while a weight would turn negative. `false` if a system was not solvable.
+fn minor(
+    gram: &[[f64; MAX_POINTS]; MAX_POINTS],
+    c: &[f64; MAX_POINTS],
+    n: usize,
+    corral: &mut [bool; MAX_POINTS],
+    weights: &mut [f64; MAX_POINTS],
+) -> bool {
+    for _ in 0..=n {
+        let Some(mu) = affine_minimiser(gram, c, corral, n) else {
+            return false;
+        };
+        if (0..n).all(|j| !corral[j] || mu[j] > 1e-14) {
+            *weights = mu;
+            return true;
+        }
+        let theta = (0..n)
+            .filter(|&j| corral[j] && mu[j] <= 1e-14)
+            .map(|j| weights[j] / (weights[j] - mu[j]))
+            .fold(1.0, f64::min);
+        let mut total = 0.0;
+        for j in 0..n {
+            if corral[j] {
+                weights[j] += theta * (mu[j] - weights[j]);
+                if weights[j] <= 1e-14 {
+                    weights[j] = 0.0;
+                    corral[j] = false;
+                }
+                total += weights[j];
+            }
+        }
+        if total.is_nan() || total <= 0.0 {
+            return false;
+        }
+        for w in weights.iter_mut().take(n) {
+            *w /= total;
+        }
+    }
+    true
+}
+
+/// The weights (zero off the corral, summing to one) whose combination
+/// minimises `c . w + w . G w / 2` on the corral's affine hull; `None` if
+/// the system is not solvable.
+fn affine_minimiser(
+    gram: &[[f64; MAX_POINTS]; MAX_POINTS],
+    c: &[f64; MAX_POINTS],
+    corral: &[bool; MAX_POINTS],
+    n: usize,
+) -> Option<[f64; MAX_POINTS]> {
+    const S: usize = MAX_POINTS + 1;
+    let index: Vec<usize> = (0..n).filter(|&j| corral[j]).collect();
+    let k = index.len();
+    let mut m = [[0.0; S + 1]; S];
+    let largest = index.iter().map(|&i| gram[i][i].abs()).fold(0.0, f64::max);
+    for (r, &i) in index.iter().enumerate() {
+        for (s, &j) in index.iter().enumerate() {
+            m[r][s] = gram[i][j];
+        }
+        // Points whose differences the mobility does not move make the
+        // system singular: a tiny ridge picks one of the equally good
+        // combinations.
+        m[r][r] += 1e-12 * largest.max(f64::MIN_POSITIVE);
+        m[r][k] = 1.0;
+        m[k][r] = 1.0;
+        m[r][S] = -c[i];
+    }
+    m[k][S] = 1.0;
+    let x = gauss(&mut m, k + 1)?;
+    let mut mu = [0.0; MAX_POINTS];
+    for (r, &i) in index.iter().enumerate() {
+        mu[i] = x[r];
+    }
+    mu.iter().all(|x| x.is_finite()).then_some(mu)
+}
+
+/// Solves the `size` by `size` system whose augmented matrix is `m` (the
+/// right-hand side in its last column) by elimination with partial pivoting.
+fn gauss<const R: usize, const C: usize>(m: &mut [[f64; C]; R], size: usize) -> Option<[f64; R]> {
+    let rhs = C - 1;
+    for col in 0..size {
+        let pivot = (col..size).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))?;
+        if m[pivot][col] == 0.0 || !m[pivot][col].is_finite() {
+            return None;
+        }
+        m.swap(col, pivot);
+        for row in col + 1..size {
+            let f = m[row][col] / m[col][col];
+            if f != 0.0 {
+                for k in col..size {
+                    m[row][k] -= f * m[col][k];
+                }
+                m[row][rhs] -= f * m[col][rhs];
+            }
+        }
+    }
+    let mut x = [0.0; R];
+    for row in (0..size).rev() {
+        let mut s = m[row][rhs];
+        for k in row + 1..size {
+            s -= m[row][k] * x[k];
+        }
+        x[row] = s / m[row][row];
+    }
+    Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The change of kinetic energy `u . p + p . A p / 2`.
+    fn energy(a: &Matrix6<f64>, u: &Vector6<f64>, p: &Vector6<f64>) -> f64 {
+        u.dot(p) + 0.5 * p.dot(&(a * p))
+    }
+
+    #[test]
+    fn in_the_plain_metric_the_least_energy_point_is_the_projection() {
+        // A = I: the minimiser of u.p + |p|^2/2 is the point of the hull
+        // nearest -u. The corners of the unit square around zero (zero
+        // inside it): -u = (3, 0.5) projects onto the edge x = 1 at (1, 0.5).
+        let a = Matrix6::identity();
+        let corners = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+            .map(|(x, y)| Vector6::new(x, y, 0.0, 0.0, 0.0, 0.0));
+        let mut hull = Hull::new(&a, &corners);
+        let u = Vector6::new(-3.0, -0.5, 0.0, 0.0, 0.0, 0.0);
+        let p = hull.least_energy(&u);
+        let expected = Vector6::new(1.0, 0.5, 0.0, 0.0, 0.0, 0.0);
+        // 1e-11: the ridge of 1e-12 of the largest Gram entry (2) on the
+        // corral's diagonal.
+        assert!((p - expected).norm() < 1e-11, "{p}");
+        // Inside the hull (-u = (0.2, -0.3)) the twist is stopped exactly.
+        let u = Vector6::new(-0.2, 0.3, 0.0, 0.0, 0.0, 0.0);
+        let p = hull.least_energy(&u);
+        assert!((p + u).norm() < 1e-11, "{p}");
+    }
+
+    /// A symmetric positive definite mobility from 36 numbers.
+    fn mobility(entries: &[f64]) -> Matrix6<f64> {
+        let b = Matrix6::from_iterator(entries.iter().copied());
+        b * b.transpose() + Matrix6::identity() * 0.05
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// Whatever the points, the mobility and the twist (and the last
+        /// call's weights it starts from), the result is a convex
+        /// combination of zero and the points at which no point of the hull
+        /// lowers the energy to first order: the minimiser of a convex
+        /// function over the hull.
+        #[test]
+        fn the_result_is_the_minimiser_over_the_hull(
+            entries in prop::collection::vec(-1.0f64..1.0, 36),
+            raw in prop::collection::vec(prop::collection::vec(-1.0f64..1.0, 6), 1..=MAX_POINTS - 1),
+            twists in prop::collection::vec(prop::collection::vec(-2.0f64..2.0, 6), 2),
+        ) {
+            let a = mobility(&entries);
+            let points: Vec<Vector6<f64>> =
+                raw.iter().map(|p| Vector6::from_column_slice(p)).collect();
+            let mut hull = Hull::new(&a, &points);
+            for twist in &twists {
+                let u = Vector6::from_column_slice(twist);
+                let x = hull.least_energy(&u);
+                // Convex weights that give x (1e-12: rounding of sums of
+                // eight terms of order one).
+                let w = hull.weights;
+                prop_assert!(w.iter().all(|&w| w >= 0.0));
+                prop_assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+                let combined = (1..hull.n).fold(Vector6::zeros(), |acc, j| acc + hull.points[j] * w[j]);
+                prop_assert!((combined - x).norm() < 1e-12);
+                // First-order optimality against every vertex, zero
+                // included. 1e-8: the corral's ridge of 1e-12 of the largest
+                // Gram entry, against gradients and points of order ten.
+                let g = u + a * x;
+                for v in std::iter::once(Vector6::zeros()).chain(points.iter().copied()) {
+                    prop_assert!(g.dot(&(v - x)) >= -1e-8, "gap {}", g.dot(&(v - x)));
+                    prop_assert!(energy(&a, &u, &x) <= energy(&a, &u, &v) + 1e-8);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,46 @@
+//! The hexapod's walk does not depend on the time step: at 2 and 1 ms its
+//! distance, work and sinkage are those of a 1/8 ms run, because each
+//! coupled foot's law is asked again at the twist it ends the step with.
+use sandsim_acceptance::robot_scene;
+use sandsim_scene::{Recorder, Sim};
+
+/// Distance (m), actuator work (J) and base sinkage (m) of the hexapod
+/// world at `dt`, its feet's law asked again `rounds` times a step.
+fn walk(dt: f64, rounds: usize) -> (f64, f64, f64) {
+    let scene = robot_scene("hexapod", dt, 5.0);
+    let mut sim = Sim::build(&scene).unwrap();
+    sim.granular_mut().set_leading_rounds(rounds);
+    let mut recorder = Recorder::new(&sim);
+    sim.run(&mut [&mut recorder]).unwrap();
+    let run = recorder.finish(&sim);
+    let robot = &run.robots[0];
+    let sinkage = robot.start_position.z - robot.final_position.z;
+    (robot.distance, robot.work, sinkage)
+}
+
+#[test]
+fn the_hexapods_walk_at_two_and_one_ms_is_its_walk_at_an_eighth() {
+    let (distance, work, sinkage) = walk(1.25e-4, 2);
+    for dt in [2e-3, 1e-3] {
+        let (d, w, s) = walk(dt, 2);
+        eprintln!(
+            "{} ms: {d:.5} m, {w:.3} J, {:.3} mm against {distance:.5} m, {work:.3} J, {:.3} mm",
+            dt * 1e3,
+            s * 1e3,
+            sinkage * 1e3
+        );
+        // Measured (docs/convergence/hexapod): 0.2 % and 0.2 % on the
+        // distance, 0.0 % and 0.3 % on the work, 0.1 mm on the sinkage. The
+        // steps finer than 1/8 ms themselves differ by up to 0.4 % (when a
+        // facet enters the sand decides a few steps' leading sets): 1 %
+        // on distance and work; the sinkage within the 0.5 mm.
+        assert!((d - distance).abs() < 0.01 * distance, "{dt}: distance {d}");
+        assert!((w - work).abs() < 0.01 * work, "{dt}: work {w}");
+        assert!((s - sinkage).abs() < 5e-4, "{dt}: sinkage {s}");
+    }
+    // With the law taken once, at each foot's free twist, the same walk at
+    // 1 ms is first-order off (+3.1 % at 1 ms against 1/16 ms): over 2 %.
+    let (once, _, _) = walk(1e-3, 0);
+    eprintln!("1 ms, the law taken once: {once:.5} m");
+    assert!(once > 1.02 * distance, "{once}");
+}
