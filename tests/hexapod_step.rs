@@ -2,17 +2,14 @@
 //! distance, work and sinkage are those of a 1/8 ms run, because each
 //! coupled foot's law is asked again at the twist it ends the step with.
 use sandsim_acceptance::robot_scene;
-use sandsim_scene::{Recorder, Sim};
+use sandsim_scene::simulate;
 
 /// Distance (m), actuator work (J) and base sinkage (m) of the hexapod
 /// world at `dt`, its feet's law asked again `rounds` times a step.
-fn walk(dt: f64, rounds: usize) -> (f64, f64, f64) {
-    let scene = robot_scene("hexapod", dt, 5.0);
-    let mut sim = Sim::build(&scene).unwrap();
-    sim.granular_mut().set_leading_rounds(rounds);
-    let mut recorder = Recorder::new(&sim);
-    sim.run(&mut [&mut recorder]).unwrap();
-    let run = recorder.finish(&sim);
+fn walk(dt: f64, rounds: u32) -> (f64, f64, f64) {
+    let mut scene = robot_scene("hexapod", dt, 5.0);
+    scene.simulation.leading_rounds = rounds;
+    let run = simulate(&scene, &mut []).unwrap();
     let robot = &run.robots[0];
     let sinkage = robot.start_position.z - robot.final_position.z;
     (robot.distance, robot.work, sinkage)

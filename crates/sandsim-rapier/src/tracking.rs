@@ -89,18 +89,20 @@ impl GranularForces {
 
     /// How many times a coupled foot's law is asked again, within a step,
     /// at the twist the foot ends the step with
-    /// ([`couple_multibody`](Self::couple_multibody); default 2).
+    /// ([`couple_multibody`](Self::couple_multibody); default
+    /// [`LEADING_ROUNDS`](crate::LEADING_ROUNDS), at most
+    /// [`LEADING_ROUNDS_MAX`](crate::LEADING_ROUNDS_MAX): more are not taken).
     ///
     /// The law's wrench depends on the direction a foot moves. Taken once,
     /// at the foot's free twist, a foot that the sand stops in some
     /// directions but not in others is resisted as if it still moved the
-    /// free way: on the hexapod world that is a first-order error, +3.1 % on
+    /// free way: on the hexapod world that is a first-order error, +3.9 % on
     /// its distance at 1 ms against 1/16 ms. With two rounds each foot gets
     /// the impulse of least kinetic energy among the combinations of the
-    /// laws found (0.0 %, at about twice the law's cost; docs/plugin.md).
-    /// Zero keeps the single evaluation.
+    /// laws found (0.0 %, at 2.2 times the world's cost a step;
+    /// docs/plugin.md). Zero keeps the single evaluation.
     pub fn set_leading_rounds(&mut self, rounds: usize) {
-        self.leading_rounds = rounds;
+        self.leading_rounds = rounds.min(crate::LEADING_ROUNDS_MAX);
     }
 
     /// The medium.

@@ -13,8 +13,9 @@
 //! run`'s stepping is timed (granular forces, controller, rapier, recording).
 //! The figures are medians over the rounds. Both worlds are also run at
 //! rapier's default of 4 substeps (the world has `substeps = 1`), and with
-//! impulse joints (`joints = "impulse"`, each foot judged alone), as ratios
-//! to the world's walking rate of the same round.
+//! impulse joints (`joints = "impulse"`, each foot judged alone), and with
+//! each foot's law taken once a step (`leading_rounds = 0`, first order in
+//! the step), as ratios to the world's walking rate of the same round.
 //!
 //! A peer in the same run: with `-- --python PATH` (a Python with PyPI's
 //! `mujoco` and `numpy`, e.g. `target/python-peers/bin/python`, a relative
@@ -104,6 +105,10 @@ fn main() {
     let (walk, air) = (pair(false, None, false), pair(true, None, false));
     let (walk4, air4) = (pair(false, Some(4), false), pair(true, Some(4), false));
     let (walk_impulse, air_impulse) = (pair(false, None, true), pair(true, None, true));
+    let walk_once = pair(false, None, false).map(|mut w| {
+        w.simulation.leading_rounds = 0;
+        w
+    });
     let facets: usize = {
         let sim = sandsim_scene::Sim::build(&walk[0]).unwrap();
         let feet = sim.robots()[0].feet();
@@ -137,6 +142,7 @@ fn main() {
     let mut in_air4 = Vec::new();
     let mut walking_impulse = Vec::new();
     let mut in_air_impulse = Vec::new();
+    let mut walking_once = Vec::new();
     let mut peers: [Vec<f64>; 3] = Default::default();
     let mut against: [Vec<f64>; 3] = Default::default();
     let mut version = String::new();
@@ -157,10 +163,12 @@ fn main() {
         in_air4.push(rate(&air4) / w);
         walking_impulse.push(rate(&walk_impulse) / w);
         in_air_impulse.push(rate(&air_impulse) / w);
+        walking_once.push(rate(&walk_once) / w);
     }
     let (sw, sa) = (median(walking), median(in_air));
     let (r4, ra4) = (median(walking4), median(in_air4));
     let (ri, rai) = (median(walking_impulse), median(in_air_impulse));
+    let once = median(walking_once);
     let dt = walk[0].simulation.timestep;
     println!(
         "hexapod, {facets} foot facets ({} per leg), dt {dt} s, one core:",
@@ -190,6 +198,11 @@ fn main() {
         ri * sw,
         ri * sw * dt,
         rai * sw
+    );
+    println!(
+        "  with each foot's law taken once a step (first order in the step): walking {:.0} steps/s ({once:.2}x the world's rate, {:.1}x real time)",
+        once * sw,
+        once * sw * dt
     );
     match python {
         Some(_) => {

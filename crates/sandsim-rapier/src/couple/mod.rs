@@ -28,7 +28,8 @@ mod hull;
 mod servo;
 mod solve;
 pub(crate) use servo::Servos;
-pub(crate) use solve::{solve, Foot, LEADING_ROUNDS};
+pub(crate) use solve::{solve, Foot};
+pub use solve::{LEADING_ROUNDS, LEADING_ROUNDS_MAX};
 
 /// The factor by which the mobility (and the velocity change the prediction
 /// uses, `JointSpace::velocity_change`) is taken larger than the model

@@ -16,9 +16,13 @@ pub(crate) type LawAt<'a> = dyn FnMut(usize, &Vector6<f64>) -> Option<Vector6<f6
 const SWEEPS: usize = 100;
 
 /// Rounds of the law asked again at the feet's end-of-step twists, by
-/// default. Measured on the hexapod world at 1 ms (docs/plugin.md): none
-/// +3.1 % on the distance against 1/16 ms, one -0.4 % ... two 0.0 %.
-pub(crate) const LEADING_ROUNDS: usize = 2;
+/// default. Measured on the hexapod world at 1 ms against 1/16 ms
+/// (docs/plugin.md): none +3.9 % on the distance, one +1.7 %, two 0.0 %.
+pub const LEADING_ROUNDS: usize = 2;
+
+/// Rounds that can add to a foot's hull (it holds zero and at most
+/// `MAX_POINTS - 1` laws, the first at the free twist); more are not taken.
+pub const LEADING_ROUNDS_MAX: usize = MAX_POINTS - 2;
 
 /// Sweeps at most, and their stopping rule, in the rounds after the first:
 /// the hulls' minimisers are exact only to rounding, and a looser rule moves

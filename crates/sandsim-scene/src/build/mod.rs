@@ -47,6 +47,7 @@ impl Sim {
             );
         }
         let mut sand = GranularForces::new(checked.medium.clone());
+        sand.set_leading_rounds(scene.simulation.leading_rounds as usize);
         let mut bodies = Vec::with_capacity(checked.bodies.len());
         for (b, model) in checked.bodies.iter().zip(&scene.bodies) {
             let place = Place::new(&scene.file, b.field());

@@ -12,7 +12,9 @@ use nalgebra::Vector3;
 use sandsim_law::{Effects, Medium, MediumError, MediumParams};
 
 use crate::error::SceneError;
-use crate::model::{MediumSpec, Ros2, Ros2Mode, SUBSTEPS_MAX, Scene, Simulation};
+use crate::model::{
+    LEADING_ROUNDS_MAX, MediumSpec, Ros2, Ros2Mode, SUBSTEPS_MAX, Scene, Simulation,
+};
 
 mod rules;
 
@@ -153,6 +155,15 @@ fn simulation(s: &Simulation, fail: &Fail) -> Result<Vector3<f64>, SceneError> {
             format!(
                 "must be a whole number from 1 to {SUBSTEPS_MAX}, got {}",
                 s.substeps
+            ),
+        ));
+    }
+    if s.leading_rounds > LEADING_ROUNDS_MAX {
+        return Err(fail.at(
+            "simulation.leading_rounds",
+            format!(
+                "must be a whole number from 0 to {LEADING_ROUNDS_MAX}, got {}",
+                s.leading_rounds
             ),
         ));
     }

@@ -59,7 +59,19 @@ pub struct Simulation {
     /// Rapier's substeps per time step (its `num_solver_iterations`), 1 to
     /// [`SUBSTEPS_MAX`] (default 4, rapier's).
     pub substeps: u32,
+    /// How many times, within a step, a coupled robot foot's law is asked
+    /// again at the twist the foot ends the step with, 0 to
+    /// [`LEADING_ROUNDS_MAX`] (default [`LEADING_ROUNDS`]: the walk converges
+    /// in the step; 0 takes the law once, first order in the step and about
+    /// twice as fast; `sandsim_rapier::GranularForces::set_leading_rounds`).
+    pub leading_rounds: u32,
 }
+
+/// Most rounds of a coupled foot's law a scene may ask for.
+pub const LEADING_ROUNDS_MAX: u32 = sandsim_rapier::LEADING_ROUNDS_MAX as u32;
+
+/// The rounds of a coupled foot's law by default.
+pub const LEADING_ROUNDS: u32 = sandsim_rapier::LEADING_ROUNDS as u32;
 
 /// Most substeps per time step a scene may ask for.
 pub const SUBSTEPS_MAX: u32 = 64;
@@ -72,6 +84,7 @@ impl Default for Simulation {
             gravity: Vec3([0.0, 0.0, -9.81]),
             tolerance: None,
             substeps: 4,
+            leading_rounds: LEADING_ROUNDS,
         }
     }
 }

@@ -318,3 +318,17 @@ fn tolerance_out_of_reach() {
     let line = rejects("tolerance_reach", scene, &[], "bodies[0].tolerance");
     assert!(line.contains("not reached below"), "{line}");
 }
+
+#[test]
+fn leading_rounds_out_of_range() {
+    let scene = format!("[simulation]\nleading_rounds = 7\n{SPHERE}");
+    let line = rejects(
+        "leading_rounds_high",
+        &scene,
+        &[],
+        "simulation.leading_rounds",
+    );
+    assert!(line.contains("from 0 to 6, got 7"), "{line}");
+    let scene = format!("[simulation]\nleading_rounds = -1\n{SPHERE}");
+    rejects("leading_rounds_negative", &scene, &[], "leading_rounds");
+}
