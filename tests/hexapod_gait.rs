@@ -38,14 +38,14 @@ fn walk(alpha: f64, airflow: f64) -> (f64, f64, f64) {
 #[test]
 fn the_tripod_gait_walks_forward_and_sinks_deeper_in_weaker_sand() {
     let (distance, forward, depth) = walk(35.0, 0.0);
-    // 4.5 s of gait at one stride a second: measured 1.20 m (0.27 m/s); an
+    // 4.5 s of gait at one stride a second: measured 1.14 m (0.25 m/s); an
     // open-loop tripod gait also yaws, so ask for most of it to be forward.
     assert!(distance > 1.0, "moved only {distance} m");
     assert!(
         forward > 0.8 * distance,
         "forward {forward} of {distance} m"
     );
-    // Measured 7.9 cm (alpha 20) and 7.7 cm (U/Uc 0.4) against 5.8 cm; a 10 %
+    // Measured 8.2 cm (alpha 20) and 8.0 cm (U/Uc 0.4) against 6.1 cm; a 10 %
     // margin keeps the test about the direction, not the gait's details.
     for (alpha, airflow) in [(20.0, 0.0), (35.0, 0.4)] {
         let (_, _, weak_depth) = walk(alpha, airflow);

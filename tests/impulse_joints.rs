@@ -66,7 +66,7 @@ fn impulse_joints_hold_and_tend_to_the_multibody() {
     // Measured 0.09 mm at 1 ms (a hip's place on a 0.5 m body): 0.2 mm
     // bounds the joints' error, the impulse solver's price.
     assert!(gap < 2e-4 && fine_gap < 2e-4, "{gap} m, {fine_gap} m");
-    // Measured +28 % at 1 ms and +11 % at 0.25 ms: each foot alone rings
+    // Measured +31 % at 1 ms and +14 % at 0.25 ms: each foot alone rings
     // (docs/plugin.md), its error first order with a large constant. The
     // bound says the error shrinks with the step, by more than 0.6.
     assert!(
