@@ -36,7 +36,7 @@ fn the_hexapods_walk_at_two_and_one_ms_is_its_walk_at_an_eighth() {
         assert!((s - sinkage).abs() < 5e-4, "{dt}: sinkage {s}");
     }
     // With the law taken once, at each foot's free twist, the same walk at
-    // 1 ms is first-order off (+3.1 % at 1 ms against 1/16 ms): over 2 %.
+    // 1 ms is first-order off (+3.9 % against the 1/16 ms run): over 2 %.
     let (once, _, _) = walk(1e-3, 0);
     eprintln!("1 ms, the law taken once: {once:.5} m");
     assert!(once > 1.02 * distance, "{once}");

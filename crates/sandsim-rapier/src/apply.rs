@@ -312,6 +312,7 @@ impl GranularForces {
             world_from_body,
             com,
             v: twist.v,
+            spin: None,
             options: self.options,
             counted: PluginStats::default(),
         };

@@ -235,24 +235,35 @@ impl GranularForces {
             })
             .collect();
         let links: Vec<usize> = coupling.feet.iter().map(|&(k, _)| k).collect();
-        // The law of foot `i` for a twist of its link, at the pose it was
-        // evaluated at (a new direction, so new leading facets).
+        // The law of foot `i` for a twist of its link, at the pose its first
+        // law was evaluated at (only the leading facets change). With the
+        // inertial drag on, the law depends on the speed too: the hull's
+        // premise (a fixed set of impulses, one law a direction) fails, and
+        // the first law stands alone.
+        let rounds = if self.split.is_some() {
+            0
+        } else {
+            self.leading_rounds
+        };
         let mut counted = PluginStats::default();
+        let mut shares = Vec::new();
         let mut law_at = |i: usize, twist: &Vector6<f64>| {
-            let group = &groups[coupling.groups[coupling.feet[i].0]];
+            let (k, _) = coupling.feet[i];
+            let group = &groups[coupling.groups[k]];
             let body = bodies.get(group.body)?;
+            let first = &coupling.twists[k];
             let mut eval = BodyEvaluator {
                 tracked: &self.tracked,
                 colliders,
                 members: &group.members,
                 world_from_body: isometry_from_rapier(body.position()),
                 com: Point3::from(vector_from_rapier(body.mass_properties().world_com)),
-                v: coupling.twists[coupling.feet[i].0].v,
+                v: first.v,
+                spin: Some(first.w_free),
                 options: self.options,
                 counted: PluginStats::default(),
             };
             let (v, w) = halves(twist);
-            let mut shares = Vec::new();
             let law = eval.at(
                 &self.medium,
                 &v,
@@ -270,9 +281,7 @@ impl GranularForces {
             .joints
             .as_ref()
             .and_then(|joints| joints.among(&links))
-            .and_then(|mobility| {
-                solve(&mobility, &feet, step.dt, self.leading_rounds, &mut law_at)
-            });
+            .and_then(|mobility| solve(&mobility, &feet, step.dt, rounds, &mut law_at));
         self.stats.merge(&counted);
         let feet_of_coupling = std::mem::take(&mut coupling.feet);
         for (i, (k, law)) in feet_of_coupling.iter().enumerate() {

@@ -31,6 +31,8 @@ pub(crate) struct BodyEvaluator<'a> {
     pub com: Point3<f64>,
     /// The velocity of its centre of mass now, m/s.
     pub v: Vector3<f64>,
+    /// The spin that carries its pose `tau` on, rad/s; `None`: the twist's.
+    pub spin: Option<Vector3<f64>>,
     pub options: EvalOptions,
     /// What the evaluations did.
     pub counted: PluginStats,
@@ -39,8 +41,8 @@ pub(crate) struct BodyEvaluator<'a> {
 impl BodyEvaluator<'_> {
     /// The law in `medium` on every tracked collider of the body for a twist
     /// (`v_com` of the centre of mass, m/s; `w`, rad/s) at the pose `tau`
-    /// seconds on (translated by `v tau + accel tau^2 / 2`, rotated by `w tau`
-    /// about the centre of mass). Returns the total wrench about the current
+    /// seconds on (translated by `v tau + accel tau^2 / 2`, rotated by
+    /// `spin tau`, or `w tau`, about the centre of mass). Returns the total wrench about the current
     /// centre of mass; the per-collider wrenches, about each collider's
     /// current origin, go to `shares`. `None` if an evaluation was refused.
     pub fn at(
@@ -56,7 +58,10 @@ impl BodyEvaluator<'_> {
         let com = self.com;
         let shift = self.v * tau + accel * (0.5 * tau * tau);
         let moved = Translation3::from(shift)
-            * Isometry3::rotation_wrt_point(UnitQuaternion::from_scaled_axis(w * tau), com);
+            * Isometry3::rotation_wrt_point(
+                UnitQuaternion::from_scaled_axis(self.spin.unwrap_or(*w) * tau),
+                com,
+            );
         let com_then = com + shift;
         let mut total = Wrench::zero(com);
         for &i in self.members {

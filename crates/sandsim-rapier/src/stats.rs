@@ -29,7 +29,7 @@ pub struct PluginStats {
     pub law_evaluations: u64,
     /// Of those, a coupled foot's law asked again at its end-of-step twist
     /// ([`GranularForces::set_leading_rounds`](crate::GranularForces::set_leading_rounds)),
-    /// one per foot and round.
+    /// one per collider of the foot and round.
     pub leading_evaluations: u64,
     /// Evaluations of the inertial drag term: per collider and step in the
     /// sand, one for the end-velocity estimate and at least three for the

@@ -124,10 +124,17 @@ fn relative_error(f: &Figure, i: usize) -> String {
     }
 }
 
-/// The order over the rungs from `at` on, as text.
+/// The order over the rungs from `at` on, as text: in parentheses where
+/// the three steps it uses are all within the figure's tolerance of the
+/// finest, whose differences are then too small to say how the error falls.
 fn order(f: &Figure, at: usize) -> String {
+    let resolved = f
+        .within
+        .get(at..at + 3)
+        .is_some_and(|w| w.iter().any(|&w| !w));
     match f.order.get(at).copied().flatten() {
-        Some(p) => format!("{p:.2}"),
+        Some(p) if resolved => format!("{p:.2}"),
+        Some(p) => format!("({p:.2})"),
         None => "-".into(),
     }
 }
@@ -188,7 +195,7 @@ fn text_table(label: &str, study: &Convergence, default_step: Option<usize>) -> 
     }
     let _ = writeln!(
         s,
-        "err: against the finest step; * outside the tolerance (2 %, or 0.5 mm for lengths and 1 % of the weight for forces; the jitter 25 %)"
+        "err: against the finest step; * outside the tolerance (2 %, or 0.5 mm for lengths and 1 % of the weight for forces; the jitter 25 %); order in (): its three steps all within the tolerance"
     );
     if let (Some(i), Some(n)) = (default_step, misses(study, default_step)) {
         let _ = writeln!(
@@ -237,7 +244,7 @@ fn markdown_table(label: &str, study: &Convergence, default_step: Option<usize>)
     }
     let _ = writeln!(
         s,
-        "\nErrors against the finest step; **bold**: outside the tolerance (2 %, or 0.5 mm for lengths and 1 % of the robot's weight for forces and impulses; the jitter, the RMS of a foot's vertical force about its 20 ms moving average, 25 %)."
+        "\nErrors against the finest step; **bold**: outside the tolerance (2 %, or 0.5 mm for lengths and 1 % of the robot's weight for forces and impulses; the jitter, the RMS of a foot's vertical force about its 20 ms moving average, 25 %). The order in parentheses: the three steps it is taken over are all within the tolerance of the finest, too close to say how the error falls."
     );
     let _ = write!(
         s,
@@ -361,5 +368,27 @@ mod tests {
         assert_eq!(significant(0.0), "0");
         assert_eq!(ms(6.25e-5), "0.0625");
         assert_eq!(ms(2e-3), "2");
+    }
+
+    #[test]
+    fn an_order_over_steps_all_within_tolerance_is_shown_in_parentheses() {
+        let figure = |within: Vec<bool>| Figure {
+            name: "x".into(),
+            unit: "m",
+            tolerance: sandsim_scene::convergence::Tolerance {
+                relative: 0.02,
+                absolute: 0.0,
+            },
+            values: vec![1.0; 4],
+            errors: vec![0.0; 4],
+            within,
+            order: vec![Some(-2.094), Some(1.5), None, None],
+        };
+        // Resolved: a step of the three misses the tolerance.
+        assert_eq!(order(&figure(vec![false, true, true, true]), 0), "-2.09");
+        // All three within: the ratio of their differences is noise.
+        assert_eq!(order(&figure(vec![true; 4]), 0), "(-2.09)");
+        assert_eq!(order(&figure(vec![false, true, true, true]), 1), "(1.50)");
+        assert_eq!(order(&figure(vec![true; 4]), 2), "-");
     }
 }

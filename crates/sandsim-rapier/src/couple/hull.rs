@@ -160,8 +160,13 @@ fn affine_minimiser(
     n: usize,
 ) -> Option<[f64; MAX_POINTS]> {
     const S: usize = MAX_POINTS + 1;
-    let index: Vec<usize> = (0..n).filter(|&j| corral[j]).collect();
-    let k = index.len();
+    let mut points = [0; MAX_POINTS];
+    let mut k = 0;
+    for j in (0..n).filter(|&j| corral[j]) {
+        points[k] = j;
+        k += 1;
+    }
+    let index = &points[..k];
     let mut m = [[0.0; S + 1]; S];
     let largest = index.iter().map(|&i| gram[i][i].abs()).fold(0.0, f64::max);
     for (r, &i) in index.iter().enumerate() {
@@ -289,6 +294,38 @@ mod tests {
                     prop_assert!(g.dot(&(v - x)) >= -1e-8, "gap {}", g.dot(&(v - x)));
                     prop_assert!(energy(&a, &u, &x) <= energy(&a, &u, &v) + 1e-8);
                 }
+            }
+        }
+
+        /// The cases the corral's ridge is for: a mobility of rank two (a
+        /// link moved along two directions only), zero and repeated points,
+        /// and points along one line; the result is still a minimiser
+        /// over the hull.
+        #[test]
+        fn degenerate_hulls_still_give_a_minimiser(
+            columns in prop::collection::vec(-1.0f64..1.0, 12),
+            first in prop::collection::vec(-1.0f64..1.0, 6),
+            second in prop::collection::vec(-1.0f64..1.0, 6),
+            scale in -3.0f64..3.0,
+            twist in prop::collection::vec(-2.0f64..2.0, 6),
+        ) {
+            let b = nalgebra::Matrix6x2::from_column_slice(&columns);
+            let a = b * b.transpose();
+            let p = Vector6::from_column_slice(&first);
+            let q = Vector6::from_column_slice(&second);
+            let points = [p, p, Vector6::zeros(), p * scale, q, q * 0.5];
+            let mut hull = Hull::new(&a, &points);
+            let u = Vector6::from_column_slice(&twist);
+            let x = hull.least_energy(&u);
+            let w = hull.weights;
+            prop_assert!(w.iter().all(|&w| w >= 0.0));
+            prop_assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            // 1e-8 as above; the energy against every vertex: the hull's
+            // minimum is at most the best vertex's.
+            let g = u + a * x;
+            for v in std::iter::once(Vector6::zeros()).chain(points.iter().copied()) {
+                prop_assert!(g.dot(&(v - x)) >= -1e-8, "gap {}", g.dot(&(v - x)));
+                prop_assert!(energy(&a, &u, &x) <= energy(&a, &u, &v) + 1e-8);
             }
         }
     }

@@ -30,9 +30,10 @@ pub const LEADING_ROUNDS_MAX: usize = MAX_POINTS - 2;
 const ROUND_SWEEPS: usize = 10;
 const ROUND_TOLERANCE: f64 = 1e-9;
 
-/// A new law joins a foot's hull only if it would lower the foot's energy by
-/// more than this fraction of its energy change so far (below it, the
-/// round has nothing left to find).
+/// A new law joins a foot's hull only if its first-order gain in energy
+/// over the foot's impulse `p` (the Frank-Wolfe gap) is more than this
+/// fraction of `|u_end . p|`, `u_end` the foot's end-of-step twist (below
+/// it, the round has nothing left to find).
 const GAP: f64 = 1e-6;
 
 /// A link in the sand: the law's wrench on it (force, torque about its
@@ -53,7 +54,7 @@ pub(crate) struct Foot {
 /// The law is rate-independent: its wrench depends on the direction a link
 /// moves, which sets its leading facets. The first sweep takes each foot's
 /// law at its free twist (`Foot::law`). Each of up to `rounds` further
-/// rounds asks `law_at(foot, twist)` for the law of every foot that is not
+/// rounds asks `law_at(foot, twist)` (`foot` an index into `feet`) for the law of every foot that is not
 /// held at the twist the foot ends the step with, and re-solves with each
 /// foot's impulse the one of least kinetic energy among the convex
 /// combinations of zero and its laws so far (the medium's impulses form a
@@ -99,6 +100,11 @@ pub(crate) fn solve(
                     Some(hull) if !hold => hull.least_energy(&u),
                     _ => next,
                 };
+                // A hull keeps its last finite point when asked about a
+                // twist that is not: refuse the solve instead.
+                if !(u.iter().chain(next.iter()).all(|x| x.is_finite())) {
+                    return None;
+                }
                 change = change.max((next - own).amax());
                 largest = largest.max(next.amax());
                 impulses[foot.link] = next;
@@ -160,11 +166,12 @@ fn grow(
             continue;
         }
         let end = foot.free + mobility.response(foot.link, impulses);
-        // A foot at rest has no direction to ask the law about.
-        if end.amax() < f32::MIN_POSITIVE as f64 {
+        // A foot the hull stops (to a billionth of its free twist, the
+        // rounding of the minimiser) has no direction to ask the law about.
+        if end.amax() <= 1e-9 * foot.free.amax() || end.amax() < f32::MIN_POSITIVE as f64 {
             continue;
         }
-        let Some(law) = law_at(foot.link, &end) else {
+        let Some(law) = law_at(f, &end) else {
             continue;
         };
         let candidate = law * dt;
@@ -368,11 +375,20 @@ mod tests {
             // With the law asked again (a box-shaped medium of the law's
             // size), the impulses of least energy among the laws found.
             let force = law[0].amax().max(law[1].amax());
-            let p = solve(&mobility, &feet, dt, 3, &mut |_, t| Some(box_law(force, t))).unwrap();
-            let change = energy_change(&mobility, &feet, &p);
+            let asked =
+                solve(&mobility, &feet, dt, 3, &mut |_, t| Some(box_law(force, t))).unwrap();
+            let lower = energy_change(&mobility, &feet, &asked);
             assert!(
-                change <= 1e-15,
-                "case {case}, rounds: energy rose by {change}"
+                lower <= 1e-15,
+                "case {case}, rounds: energy rose by {lower}"
+            );
+            // Each round only widens the feet's choices, and every block
+            // step lowers the energy: never more left than with the law
+            // taken once (1e-12 of it: the sweeps' stopping rules).
+            let slack = 1e-12 * change.abs().max(1e-15);
+            assert!(
+                lower <= change + slack,
+                "case {case}: {lower} J against {change} J"
             );
         }
     }
