@@ -102,7 +102,14 @@ impl GranularForces {
         self.stats.joint_spaces += couplings.iter().filter(|c| c.has_joints()).count() as u64;
         let mut memory = Vec::with_capacity(couplings.len());
         for coupling in &mut couplings {
-            memory.extend(self.settle(coupling, &mut groups, bodies, colliders, &step));
+            memory.extend(self.settle(
+                coupling,
+                &mut groups,
+                bodies,
+                colliders,
+                &step,
+                &mut scratch.extra,
+            ));
         }
         self.joint_memory = memory;
         self.groups = groups;

@@ -9,7 +9,7 @@ use sandsim_law::Wrench;
 
 use crate::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
 use crate::couple::{halves, six, solve, Foot, JointSpace, Servos};
-use crate::evaluate::BodyEvaluator;
+use crate::evaluate::{BodyEvaluator, Share};
 use crate::handover::set_user_wrench;
 use crate::predict::{Before, Step, Twist};
 use crate::stats::PluginStats;
@@ -200,6 +200,7 @@ impl GranularForces {
         bodies: &mut RigidBodySet,
         colliders: &ColliderSet,
         step: &Step,
+        shares: &mut Vec<Share>,
     ) -> Option<JointMemory> {
         // The last use of the coupling: its vectors move into the memory.
         let memory = |coupling: &mut Coupling| {
@@ -246,7 +247,6 @@ impl GranularForces {
             self.leading_rounds
         };
         let mut counted = PluginStats::default();
-        let mut shares = Vec::new();
         let mut law_at = |i: usize, twist: &Vector6<f64>| {
             let (k, _) = coupling.feet[i];
             let group = &groups[coupling.groups[k]];
@@ -264,14 +264,7 @@ impl GranularForces {
                 counted: PluginStats::default(),
             };
             let (v, w) = halves(twist);
-            let law = eval.at(
-                &self.medium,
-                &v,
-                &w,
-                step.ahead,
-                &Vector3::zeros(),
-                &mut shares,
-            );
+            let law = eval.at(&self.medium, &v, &w, step.ahead, &Vector3::zeros(), shares);
             counted.merge(&eval.counted);
             counted.leading_evaluations += eval.counted.law_evaluations;
             law.filter(Wrench::is_finite)

@@ -25,24 +25,39 @@ impl Hull {
     /// The hull of zero and `found` (the first `MAX_POINTS - 1` of them) for
     /// a link of mobility `a`.
     pub fn new(a: &Matrix6<f64>, found: &[Vector6<f64>]) -> Hull {
-        let n = (found.len() + 1).min(MAX_POINTS);
-        let mut points = [Vector6::zeros(); MAX_POINTS];
-        points[1..n].copy_from_slice(&found[..n - 1]);
-        let mut gram = [[0.0; MAX_POINTS]; MAX_POINTS];
-        for i in 1..n {
-            let ap = a * points[i];
-            for j in 1..=i {
-                let g = points[j].dot(&ap);
-                gram[i][j] = g;
-                gram[j][i] = g;
-            }
-        }
-        Hull {
-            n,
-            points,
-            gram,
+        let mut hull = Hull {
+            n: 1,
+            points: [Vector6::zeros(); MAX_POINTS],
+            gram: [[0.0; MAX_POINTS]; MAX_POINTS],
             weights: [0.0; MAX_POINTS],
+        };
+        for p in found {
+            hull.add(a, p);
         }
+        hull
+    }
+
+    /// Whether it holds [`MAX_POINTS`] points.
+    pub fn is_full(&self) -> bool {
+        self.n >= MAX_POINTS
+    }
+
+    /// Adds the point `p` (nothing if full): its row of the Gram matrix,
+    /// and the minimiser starts afresh.
+    pub fn add(&mut self, a: &Matrix6<f64>, p: &Vector6<f64>) {
+        if self.is_full() {
+            return;
+        }
+        let i = self.n;
+        self.points[i] = *p;
+        let ap = a * p;
+        for j in 1..=i {
+            let g = self.points[j].dot(&ap);
+            self.gram[i][j] = g;
+            self.gram[j][i] = g;
+        }
+        self.n += 1;
+        self.weights = [0.0; MAX_POINTS];
     }
 
     /// The point of the hull that minimises the change of kinetic energy

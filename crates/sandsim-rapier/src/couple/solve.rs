@@ -75,9 +75,8 @@ pub(crate) fn solve(
         .iter()
         .map(|f| pseudo_inverse(mobility.block(f.link, f.link)))
         .collect();
-    // Per foot: the law's impulses found so far, their hull once there are
-    // two, and whether the last sweep held it.
-    let mut found: Vec<Vec<Vector6<f64>>> = feet.iter().map(|f| vec![f.law * dt]).collect();
+    // Per foot: the hull of zero and its laws once a round has found a
+    // second one, and whether the last sweep held it.
     let mut hulls: Vec<Option<Hull>> = feet.iter().map(|_| None).collect();
     let mut held = vec![false; feet.len()];
     for round in 0..=rounds {
@@ -109,18 +108,11 @@ pub(crate) fn solve(
                 largest = largest.max(next.amax());
                 impulses[foot.link] = next;
             }
-            if !change.is_finite() {
-                return None;
-            }
             if change <= tolerance * largest {
                 break;
             }
         }
-        if round == rounds
-            || !grow(
-                mobility, feet, dt, &impulses, &held, &mut found, &mut hulls, law_at,
-            )
-        {
+        if round == rounds || !grow(mobility, feet, dt, &impulses, &held, &mut hulls, law_at) {
             break;
         }
     }
@@ -156,13 +148,12 @@ fn grow(
     dt: f64,
     impulses: &[Vector6<f64>],
     held: &[bool],
-    found: &mut [Vec<Vector6<f64>>],
     hulls: &mut [Option<Hull>],
     law_at: &mut LawAt,
 ) -> bool {
     let mut grown = false;
     for (f, foot) in feet.iter().enumerate() {
-        if held[f] || found[f].len() >= MAX_POINTS - 1 {
+        if held[f] || hulls[f].as_ref().is_some_and(Hull::is_full) {
             continue;
         }
         let end = foot.free + mobility.response(foot.link, impulses);
@@ -180,8 +171,11 @@ fn grow(
         // foot has (the Frank-Wolfe gap).
         let gap = end.dot(&own) - end.dot(&candidate);
         if candidate.iter().all(|x| x.is_finite()) && gap > GAP * end.dot(&own).abs() {
-            found[f].push(candidate);
-            hulls[f] = Some(Hull::new(mobility.block(foot.link, foot.link), &found[f]));
+            let a = mobility.block(foot.link, foot.link);
+            match &mut hulls[f] {
+                Some(hull) => hull.add(a, &candidate),
+                None => hulls[f] = Some(Hull::new(a, &[foot.law * dt, candidate])),
+            }
             grown = true;
         }
     }
