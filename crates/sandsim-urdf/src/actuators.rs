@@ -174,6 +174,25 @@ impl Actuators {
         JointState { position, velocity }
     }
 
+    /// Gives drive `i` an armature: the inertia of its motor's rotor as the
+    /// joint feels it through the gearbox (`N^2` times the rotor's own for a
+    /// reduction `N`), kg m^2 for a turning joint, kg for a slide; added to
+    /// the joint's diagonal of the multibody's mass matrix (rapier's
+    /// `Multibody::armature`, MuJoCo's `armature`). URDF has no such field:
+    /// without it a servo drives its link's own inertia alone, which for a
+    /// light link can be far below the motor's. Returns false if the value
+    /// is not finite and non-negative or the joint is not a multibody link
+    /// (impulse joints have none); nothing is changed then.
+    ///
+    /// Call it before the first step: the multibody's mass matrix is rebuilt
+    /// every step, so a later call takes effect from the next one.
+    pub fn set_armature(&self, world: &mut PhysicsWorld, i: usize, armature: f64) -> bool {
+        let Some(d) = self.drives.get(i) else {
+            return false;
+        };
+        armature.is_finite() && armature >= 0.0 && joints::set_armature(world, d.handle, armature)
+    }
+
     /// Holds every joint where it is now (the initial pose).
     pub fn hold_current(&mut self, world: &PhysicsWorld) {
         for i in 0..self.drives.len() {

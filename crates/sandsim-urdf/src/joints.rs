@@ -81,6 +81,29 @@ pub(crate) fn edit(
     }
 }
 
+/// Sets the armature of a multibody joint's coordinate (kg m^2 for a turning
+/// joint, kg for a slide): rapier adds it to the joint's diagonal of the
+/// multibody's mass matrix. Returns false if the joint is not a multibody's
+/// (an impulse joint has no joint coordinate to add it to) or is gone.
+pub(crate) fn set_armature(world: &mut PhysicsWorld, handle: JointHandle, armature: f64) -> bool {
+    let JointHandle::Multibody(h) = handle else {
+        return false;
+    };
+    let Some((multibody, link)) = world.multibody_joints.get_mut(h) else {
+        return false;
+    };
+    let Some(dof) = multibody.link(link).map(|l| l.assembly_id()) else {
+        return false;
+    };
+    match multibody.armature_mut().get_mut(dof) {
+        Some(a) => {
+            *a = armature as f32;
+            true
+        }
+        None => false,
+    }
+}
+
 /// `angle` wrapped into (-pi, pi].
 pub(crate) fn wrapped(angle: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;

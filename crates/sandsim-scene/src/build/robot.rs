@@ -16,7 +16,7 @@ use sandsim_urdf::{RobotDescription, UrdfError, describe};
 use super::place::Place;
 use crate::check::CheckedRobot;
 use crate::error::SceneError;
-use crate::model::{Robot, Scene};
+use crate::model::{Armature, Robot, Scene};
 use crate::sim::{SimFoot, SimRobot};
 
 /// A robot whose URDF is read and checked, with its name.
@@ -104,6 +104,12 @@ pub(crate) fn describe_robot(
         }
         Ok::<_, SceneError>(())
     })?;
+    // So must the joints given an armature by name.
+    if let Some(Armature::Joints(joints)) = &r.armature {
+        for joint in joints.keys() {
+            actuated(&description, joint, &format!("armature.{joint}"), &place)?;
+        }
+    }
     Ok(DescribedRobot { name, description })
 }
 
@@ -158,6 +164,29 @@ fn prismatic(
     }
 }
 
+/// Gives the robot's drives their armature (the joints it names were checked
+/// by [`describe_robot`]).
+fn set_armature(
+    actuators: &Actuators,
+    armature: &Armature,
+    world: &mut PhysicsWorld,
+    place: &Place,
+) -> Result<(), SceneError> {
+    for (i, d) in actuators.drives.iter().enumerate() {
+        let a = armature.of(&d.name);
+        if a != 0.0 && !actuators.set_armature(world, i, a) {
+            return Err(place.at(
+                "armature",
+                format!(
+                    "joint {:?} has no multibody coordinate to give an armature",
+                    d.name
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Inserts a described robot into `world`, its feet tracked by `sand`.
 pub(crate) fn insert(
     r: &Robot,
@@ -178,6 +207,9 @@ pub(crate) fn insert(
         }
     }
     let mut actuators = Actuators::new(&description, &handles, r.gains);
+    if let Some(armature) = &r.armature {
+        set_armature(&actuators, armature, world, &place)?;
+    }
     actuators.hold_current(world);
     let gait = r.controller.gait.map_joints(|_, joint| {
         actuators.index(joint).ok_or_else(|| {

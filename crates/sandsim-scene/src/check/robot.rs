@@ -7,7 +7,7 @@ use sandsim_urdf::actuators::Gains;
 
 use super::rules::{COORDINATE_MAX, Fail};
 use crate::error::SceneError;
-use crate::model::{Coupling, Robot};
+use crate::model::{Armature, Coupling, Robot};
 
 /// A robot whose numbers are checked.
 #[derive(Clone, Debug)]
@@ -68,6 +68,23 @@ pub(crate) fn check(r: &Robot, index: usize, fail: &Fail) -> Result<CheckedRobot
         return Err(fail.at(
             at("coupling"),
             "\"multibody\" needs joints = \"multibody\": the feet are held together through the multibody's mass matrix (use coupling = \"links\" with impulse joints)",
+        ));
+    }
+    match &r.armature {
+        Some(Armature::Every(a)) => {
+            fail.within(&at("armature"), *a, 0.0, 1e6)?;
+        }
+        Some(Armature::Joints(joints)) => {
+            for (name, a) in joints {
+                fail.within(&at(&format!("armature.{name}")), *a, 0.0, 1e6)?;
+            }
+        }
+        None => {}
+    }
+    if r.armature.is_some() && r.joints != JointModel::Multibody {
+        return Err(fail.at(
+            at("armature"),
+            "needs joints = \"multibody\": rapier's impulse joints have no joint coordinate to add a rotor's inertia to",
         ));
     }
     let Gains { stiffness, damping } = r.gains;

@@ -14,7 +14,7 @@ use sandsim_law::{Effect, Law};
 use serde::Deserialize;
 
 pub use body::{Body, Motion, ShapeKind};
-pub use robot::{ControllerSpec, Coupling, DEFAULT_GAINS, LinkResolution, Robot};
+pub use robot::{Armature, ControllerSpec, Coupling, DEFAULT_GAINS, LinkResolution, Robot};
 pub use sandsim_urdf::JointModel;
 pub use vec3::Vec3;
 

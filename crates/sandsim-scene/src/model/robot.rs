@@ -1,6 +1,7 @@
 //! `[[robots]]`: robots from URDF files, their feet in the sand, their servos
 //! and built-in controller.
 
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use sandsim_urdf::JointModel;
@@ -29,6 +30,7 @@ pub const DEFAULT_GAINS: Gains = Gains {
 /// resolution = 0.004                        # m, facet edge of the feet's primitives
 /// link_resolution = [{ links = "leg_l.*", edge = 0.003 }]
 /// gains = { stiffness = 20.0, damping = 0.5 }   # N m/rad, N m s/rad (N/m, N s/m)
+/// armature = 0.005                          # kg m^2 (kg): the motors' rotors, every actuated joint
 /// coupling = "links"                        # links | multibody (see `Coupling`)
 /// joints = "multibody"                      # multibody | impulse (see `JointModel`)
 /// [robots.controller]
@@ -67,6 +69,10 @@ pub struct Robot {
     /// Servo gains of every actuated joint (default [`DEFAULT_GAINS`]).
     #[serde(default = "default_gains")]
     pub gains: Gains,
+    /// The reflected inertia of the motors' rotors (default none, as in the
+    /// URDF): see [`Armature`].
+    #[serde(default)]
+    pub armature: Option<Armature>,
     /// How the sand holds the feet (default [`Coupling::Links`]).
     #[serde(default)]
     pub coupling: Coupling,
@@ -90,10 +96,73 @@ pub enum Coupling {
     Links,
     /// All feet of the robot together, each with the mobility the whole
     /// robot gives it (`sandsim_rapier::GranularForces::couple_multibody`,
-    /// `docs/plugin.md`): the hexapod's distance 3.1 % off at 1 ms and no
-    /// ringing; the quadruped's light two-joint legs still ring at 1 ms with
-    /// it (its figures in `docs/convergence/`).
+    /// `docs/plugin.md`): with each foot's law asked again at its end-of-step
+    /// twist (`leading_rounds`), every figure of the hexapod and quadruped
+    /// worlds within tolerance at 1 ms (`docs/convergence/`).
     Multibody,
+}
+
+/// The armature of a robot's actuated joints (scene key `armature`): the
+/// inertia of each motor's rotor as its joint feels it through the gearbox
+/// (`N^2` times the rotor's own for a reduction `N`), kg m^2 for a turning
+/// joint, kg for a slide, added to the joint's diagonal of the multibody's
+/// mass matrix (MuJoCo's `armature`; rapier's `Multibody::armature`). URDF
+/// has no such field. Multibody joints only.
+///
+/// ```toml
+/// armature = 0.005                              # every actuated joint
+/// armature = { knee_lf = 0.005, hip_lf = 0.01 } # these joints (URDF names)
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub enum Armature {
+    /// The same for every actuated joint.
+    Every(f64),
+    /// Per joint, by URDF joint name; the others have none.
+    Joints(BTreeMap<String, f64>),
+}
+
+impl<'de> Deserialize<'de> for Armature {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit;
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = Armature;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "a number (kg m^2, every actuated joint) or a table of joint names to numbers",
+                )
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Armature, E> {
+                Ok(Armature::Every(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Armature, E> {
+                Ok(Armature::Every(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Armature, E> {
+                Ok(Armature::Every(v as f64))
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(
+                self,
+                mut m: M,
+            ) -> Result<Armature, M::Error> {
+                let mut joints = BTreeMap::new();
+                while let Some((name, value)) = m.next_entry::<String, f64>()? {
+                    joints.insert(name, value);
+                }
+                Ok(Armature::Joints(joints))
+            }
+        }
+        d.deserialize_any(Visit)
+    }
+}
+
+impl Armature {
+    /// The armature of joint `name` (0 where none is given).
+    pub fn of(&self, name: &str) -> f64 {
+        match self {
+            Armature::Every(a) => *a,
+            Armature::Joints(joints) => joints.get(name).copied().unwrap_or(0.0),
+        }
+    }
 }
 
 fn default_gains() -> Gains {
@@ -145,6 +214,7 @@ impl Robot {
             resolution: None,
             link_resolution: Vec::new(),
             gains: DEFAULT_GAINS,
+            armature: None,
             coupling: Coupling::Links,
             joints: JointModel::Multibody,
             controller: ControllerSpec::default(),

@@ -1,5 +1,5 @@
 //! A bad robot (URDF missing or malformed, its meshes, patterns, joints,
-//! gains) or `[ros2]` table gives one line naming the file and the field,
+//! gains, armature) or `[ros2]` table gives one line naming the file and the field,
 //! exit status 2.
 use super::*;
 
@@ -300,4 +300,57 @@ fn robot_multibody_coupling_without_a_multibody() {
         "robots[0].coupling",
     );
     assert!(line.contains("coupling = \"links\""), "{line}");
+}
+
+#[test]
+fn robot_armature_negative() {
+    rejects(
+        "robot_armature_negative",
+        &robot("armature = -0.001\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].armature",
+    );
+}
+
+#[test]
+fn robot_armature_not_finite() {
+    rejects(
+        "robot_armature_not_finite",
+        &robot("armature = { slide = nan }\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].armature.slide",
+    );
+}
+
+#[test]
+fn robot_armature_not_a_number() {
+    let line = rejects(
+        "robot_armature_not_a_number",
+        &robot("armature = \"heavy\"\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].armature",
+    );
+    assert!(line.contains("a number"), "{line}");
+}
+
+#[test]
+fn robot_armature_of_a_joint_it_lacks() {
+    let line = rejects(
+        "robot_armature_of_a_joint_it_lacks",
+        &robot("armature = { knee = 0.01 }\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].armature.knee",
+    );
+    assert!(line.contains("slide"), "{line}");
+}
+
+#[test]
+fn robot_armature_with_impulse_joints() {
+    let line = rejects(
+        "robot_armature_with_impulse_joints",
+        &robot("joints = \"impulse\"\narmature = 0.01\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].armature",
+    );
+    assert!(line.contains("multibody"), "{line}");
 }
