@@ -176,7 +176,7 @@ fn a_robot_world_reports_each_robot_and_writes_its_foot_forces() {
     assert_eq!(robot["name"], "quadruped");
     let f = |k: &str| robot[k].as_f64().unwrap_or_else(|| panic!("{k}: {robot}"));
     assert!((f("mass") - 2.32).abs() < 1e-9, "the URDF's inertials");
-    // 3.5 s of trot at two strides a second: measured 1.29 m.
+    // 3.5 s of trot at two strides a second: measured 1.36 m.
     assert!(
         f("distance") > 0.5 && f("mean_speed") > 0.5 / 3.5,
         "{robot}"
