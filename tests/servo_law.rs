@@ -15,11 +15,16 @@ use sandsim_urdf::urdf_rs;
 const STEP: f64 = 1e-3;
 
 /// The left front hip's angle (rad) at each of `times` (s) after its target
-/// steps by [`STEP`] at t = 0, the other joints holding, every joint with
+/// steps by [`STEP`] at t = 0, the other joints holding, the joints with
 /// `armature` (kg m^2).
-fn step_response(joints: JointModel, armature: f64, dt: f64, times: &[f64]) -> Vec<f64> {
+fn step_response(
+    joints: JointModel,
+    armature: &Option<Armature>,
+    dt: f64,
+    times: &[f64],
+) -> Vec<f64> {
     let mut scene = robot_scene("hexapod", dt, 1.0);
-    scene.robots[0].armature = (armature > 0.0).then_some(Armature::Every(armature));
+    scene.robots[0].armature = armature.clone();
     scene.robots[0].position = Vec3([0.0, 0.0, 5.0]);
     scene.robots[0].fixed = true;
     // The scene format asks for a gravity along -z; 1e-9 m/s^2 is none.
@@ -69,7 +74,13 @@ fn exact(armature: f64, times: &[f64]) -> Vec<f64> {
 }
 
 /// Each joint model's error at each time, in units of the step.
-fn errors(joints: JointModel, armature: f64, dt: f64, times: &[f64], exact: &[f64]) -> Vec<f64> {
+fn errors(
+    joints: JointModel,
+    armature: &Option<Armature>,
+    dt: f64,
+    times: &[f64],
+    exact: &[f64],
+) -> Vec<f64> {
     let got = step_response(joints, armature, dt, times);
     let errors: Vec<f64> = got.iter().zip(exact).map(|(q, e)| (q - e) / STEP).collect();
     // A NaN would pass every bound below (the largest error ignores it).
@@ -83,7 +94,7 @@ fn errors(joints: JointModel, armature: f64, dt: f64, times: &[f64], exact: &[f6
             .collect::<Vec<_>>()
     };
     eprintln!(
-        "{joints:?}, armature {armature}, at dt {dt}: {:?} urad against {:?}, errors {errors:+.4?} of the step",
+        "{joints:?}, armature {armature:?}, at dt {dt}: {:?} urad against {:?}, errors {errors:+.4?} of the step",
         urad(&got),
         urad(exact)
     );
@@ -98,8 +109,8 @@ fn the_hip_servo_follows_the_pd_law_of_its_gains() {
     // The multibody converges to the law at first order (implicit Euler):
     // measured at most 0.94 % of the step at 1 ms and 0.10 % at 0.1 ms.
     // With rapier's default joint damping it was 7 % behind at 50 ms at both.
-    let coarse = largest(errors(JointModel::Multibody, 0.0, 1e-3, &times, &exact));
-    let fine = largest(errors(JointModel::Multibody, 0.0, 1e-4, &times, &exact));
+    let coarse = largest(errors(JointModel::Multibody, &None, 1e-3, &times, &exact));
+    let fine = largest(errors(JointModel::Multibody, &None, 1e-4, &times, &exact));
     assert!(coarse < 0.02, "multibody at 1 ms: {coarse}");
     assert!(fine < 0.003, "multibody at 0.1 ms: {fine}");
     // Impulse joints lag by some 1.5 % of the step at every dt (measured
@@ -107,7 +118,7 @@ fn the_hip_servo_follows_the_pd_law_of_its_gains() {
     // constraints in rapier's solver, and the leg, whose centre of mass is
     // off the hip axis, moves them a little. A bound of 2.5 % holds both.
     for dt in [1e-3, 1e-4] {
-        let e = largest(errors(JointModel::Impulse, 0.0, dt, &times, &exact));
+        let e = largest(errors(JointModel::Impulse, &None, dt, &times, &exact));
         assert!(e < 0.025, "impulse joints at {dt} s: {e}");
     }
 }
@@ -121,11 +132,12 @@ fn a_joints_armature_is_inertia_the_servo_drives() {
     let with = exact(armature, &times);
     let without = exact(0.0, &times);
     let largest = |e: Vec<f64>| e.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let every = Some(Armature::Every(armature));
     // First order again (implicit Euler), as without armature: within 2 %
     // of the step at 1 ms, 0.3 % at 0.1 ms (the bounds of the test above;
     // measured 0.91 % and 0.09 %).
-    let coarse = largest(errors(JointModel::Multibody, armature, 1e-3, &times, &with));
-    let fine = largest(errors(JointModel::Multibody, armature, 1e-4, &times, &with));
+    let coarse = largest(errors(JointModel::Multibody, &every, 1e-3, &times, &with));
+    let fine = largest(errors(JointModel::Multibody, &every, 1e-4, &times, &with));
     assert!(coarse < 0.02, "at 1 ms: {coarse}");
     assert!(fine < 0.003, "at 0.1 ms: {fine}");
     // The armature matters: the fine run is at least 1 % of the step from
@@ -133,7 +145,7 @@ fn a_joints_armature_is_inertia_the_servo_drives() {
     // against the closed form with it.
     let apart = largest(errors(
         JointModel::Multibody,
-        armature,
+        &every,
         1e-4,
         &times,
         &without,
@@ -141,5 +153,27 @@ fn a_joints_armature_is_inertia_the_servo_drives() {
     assert!(
         apart > 0.01,
         "the run is only {apart} of the step from the leg without armature"
+    );
+    // Named by joint, it reaches that joint and no other: the stepped hip
+    // with its own armature answers as above, with only another hip's as
+    // without any.
+    let named = |joint: &str| Some(Armature::Joints([(joint.to_string(), armature)].into()));
+    let own = largest(errors(
+        JointModel::Multibody,
+        &named("hip_lf"),
+        1e-4,
+        &times,
+        &with,
+    ));
+    let other = largest(errors(
+        JointModel::Multibody,
+        &named("hip_rf"),
+        1e-4,
+        &times,
+        &without,
+    ));
+    assert!(
+        own < 0.003 && other < 0.003,
+        "its own {own}, another's {other}"
     );
 }

@@ -9,6 +9,11 @@ use super::rules::{COORDINATE_MAX, Fail};
 use crate::error::SceneError;
 use crate::model::{Armature, Coupling, Robot};
 
+/// The largest armature a joint may have, kg m^2 (kg): an industrial arm's
+/// base axis reflects some 20 kg m^2; far beyond that the multibody's mass
+/// matrix (rapier's, in f32) loses the links' own inertia to rounding.
+const ARMATURE_MAX: f64 = 100.0;
+
 /// A robot whose numbers are checked.
 #[derive(Clone, Debug)]
 pub(crate) struct CheckedRobot {
@@ -72,11 +77,17 @@ pub(crate) fn check(r: &Robot, index: usize, fail: &Fail) -> Result<CheckedRobot
     }
     match &r.armature {
         Some(Armature::Every(a)) => {
-            fail.within(&at("armature"), *a, 0.0, 1e6)?;
+            fail.within(&at("armature"), *a, 0.0, ARMATURE_MAX)?;
         }
         Some(Armature::Joints(joints)) => {
+            if joints.is_empty() {
+                return Err(fail.at(
+                    at("armature"),
+                    "an empty table gives no joint an armature: name joints, or leave the key out",
+                ));
+            }
             for (name, a) in joints {
-                fail.within(&at(&format!("armature.{name}")), *a, 0.0, 1e6)?;
+                fail.within(&at(&format!("armature.{name}")), *a, 0.0, ARMATURE_MAX)?;
             }
         }
         None => {}

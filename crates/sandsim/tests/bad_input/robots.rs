@@ -354,3 +354,14 @@ fn robot_armature_with_impulse_joints() {
     );
     assert!(line.contains("multibody"), "{line}");
 }
+
+#[test]
+fn robot_armature_empty_table() {
+    let line = rejects(
+        "robot_armature_empty_table",
+        &robot("armature = {}\n"),
+        &[("leg.urdf", urdf(DISC).as_bytes())],
+        "robots[0].armature",
+    );
+    assert!(line.contains("empty"), "{line}");
+}
