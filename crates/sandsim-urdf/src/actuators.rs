@@ -112,6 +112,23 @@ const EFFORT_DAMPING: f64 = 1e6;
 /// towards (rad/s or m/s): never reached in practice.
 const EFFORT_SPEED: f64 = 1e3;
 
+/// How fast a servo's damping brings its joint to the reference's speed
+/// ([`Actuators::settling`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settling {
+    /// URDF joint name.
+    pub joint: String,
+    /// Whether the joint slides (units in m) rather than turns (rad).
+    pub linear: bool,
+    /// The joint coordinate's apparent inertia, every other coordinate free
+    /// (its armature included): kg m^2, or kg for a slide.
+    pub inertia: f64,
+    /// The servo's damping gain: N m s/rad, or N s/m.
+    pub damping: f64,
+    /// `inertia / damping`, s: the time constant of the servo's fast mode.
+    pub time: f64,
+}
+
 /// Position (rad or m) and velocity (rad/s or m/s) of a joint.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointState {
@@ -191,6 +208,37 @@ impl Actuators {
             return false;
         };
         armature.is_finite() && armature >= 0.0 && joints::set_armature(world, d.handle, armature)
+    }
+
+    /// Per drive of a multibody whose servo damps: how fast the damping
+    /// settles the joint, `I / c` (s), `I` the joint coordinate's apparent
+    /// inertia with every other coordinate free (`1 / (M^-1)_ii` at the
+    /// current pose, armature included) and `c` the damping gain. A time step
+    /// longer than this cannot follow the servo's fast mode: rapier's
+    /// implicit motor stays stable but what the robot does then depends on
+    /// the step (a light shank on a stiffly damped knee). The world is not
+    /// changed (the mass matrices are assembled on copies).
+    pub fn settling(&self, world: &PhysicsWorld) -> Vec<Settling> {
+        let damped: Vec<&Drive> = self
+            .drives
+            .iter()
+            .filter(|d| d.gains.damping > 0.0)
+            .collect();
+        let handles: Vec<JointHandle> = damped.iter().map(|d| d.handle).collect();
+        damped
+            .iter()
+            .zip(joints::apparent_inertias(world, &handles))
+            .filter_map(|(d, inertia)| {
+                let inertia = inertia?;
+                Some(Settling {
+                    joint: d.name.clone(),
+                    linear: d.linear,
+                    inertia,
+                    damping: d.gains.damping,
+                    time: inertia / d.gains.damping,
+                })
+            })
+            .collect()
     }
 
     /// Holds every joint where it is now (the initial pose).

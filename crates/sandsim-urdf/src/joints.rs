@@ -6,7 +6,7 @@
 //! their poses (angles within (-pi, pi]) and its rate from their velocities.
 
 use nalgebra::{Isometry3, Vector3};
-use rapier3d::prelude::{GenericJoint, PhysicsWorld, RigidBodyHandle};
+use rapier3d::prelude::{GenericJoint, Multibody, PhysicsWorld, RigidBodyHandle};
 use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
 
 use crate::JointHandle;
@@ -102,6 +102,41 @@ pub(crate) fn set_armature(world: &mut PhysicsWorld, handle: JointHandle, armatu
         }
         None => false,
     }
+}
+
+/// The apparent inertia of each multibody joint of `handles` (kg m^2, or
+/// kg for a slide) with every other coordinate of its multibody free:
+/// `1 / (M^-1)_ii` at the current pose, armature included (rapier's
+/// `Multibody::dof_inverse_inertia`). Computed on copies of the bodies (their
+/// mass properties brought up to date, which rapier does only when it steps)
+/// and of each multibody: the world is not changed. `None` for an impulse
+/// joint, a joint that is gone or a value that is not finite and positive.
+pub(crate) fn apparent_inertias(world: &PhysicsWorld, handles: &[JointHandle]) -> Vec<Option<f64>> {
+    let mut bodies = world.bodies.clone();
+    // Per multibody (by its root's body): its copy, whose coordinates are
+    // resolved (a fixed root loses its six), and the diagonal of M^-1.
+    let mut diagonals: Vec<(RigidBodyHandle, Multibody, Vec<f64>)> = Vec::new();
+    let mut inertia = |handle: JointHandle| {
+        let JointHandle::Multibody(h) = handle else {
+            return None;
+        };
+        let (multibody, link) = world.multibody_joints.get(h)?;
+        let root = multibody.root().rigid_body_handle();
+        if !diagonals.iter().any(|(r, _, _)| *r == root) {
+            for l in multibody.links() {
+                if let Some(body) = bodies.get_mut(l.rigid_body_handle()) {
+                    body.recompute_mass_properties_from_colliders(&world.colliders);
+                }
+            }
+            let mut copy = multibody.clone();
+            let diagonal = copy.dof_inverse_inertia(&bodies);
+            diagonals.push((root, copy, diagonal.iter().map(|&x| x as f64).collect()));
+        }
+        let (_, copy, diagonal) = diagonals.iter().find(|(r, _, _)| *r == root)?;
+        let inverse = *diagonal.get(copy.link(link)?.assembly_id())?;
+        (inverse.is_finite() && inverse > 0.0).then(|| 1.0 / inverse)
+    };
+    handles.iter().map(|&h| inertia(h)).collect()
 }
 
 /// `angle` wrapped into (-pi, pi].

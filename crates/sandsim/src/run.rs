@@ -40,6 +40,9 @@ pub fn sim_failure(file: &Path, e: SimError) -> Failure {
 /// Runs `scene` to its duration, writes its files and prints its summary.
 pub fn run_world(scene: &Scene, options: &RunOptions) -> Result<(), Failure> {
     let mut sim = Sim::build(scene)?;
+    for note in sim.notes() {
+        eprintln!("sandsim: note: {}: {note}", scene.file.display());
+    }
     let mut recorder = Recorder::new(&sim);
     // The ROS 2 bridge and the MCAP recording, only where asked for.
     let mut link = if options.ros2.is_some() || options.record.is_some() {

@@ -1,6 +1,7 @@
 //! `sandsim run` on the drop world stops both bodies at the exact depth,
 //! reports rest, and writes its summary, CSV trajectories and plots; bare
-//! `sandsim` runs the built-in hexapod world and writes its foot forces.
+//! `sandsim` runs the built-in hexapod world and writes its foot forces; a
+//! robot whose servos settle within half a step is noted on stderr and runs.
 use std::path::Path;
 use std::process::Command;
 
@@ -238,4 +239,48 @@ fn a_scene_named_without_its_folder_finds_its_robot_from_the_current_folder_up()
     );
     assert_eq!(summary["steps"], 10);
     assert_eq!(summary["robots"][0]["name"], "hexapod");
+}
+
+#[test]
+fn a_robot_whose_servos_outpace_the_step_is_noted_and_still_runs() {
+    // The quadruped's world without its motors' armature, 0.1 s of it.
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let world = std::fs::read_to_string(repo.join("worlds/quadruped.toml")).unwrap();
+    let urdf = repo.join("robots/quadruped/quadruped.urdf");
+    let scene: String = world
+        .lines()
+        .filter(|l| !l.starts_with("armature"))
+        .map(|l| match l {
+            l if l.starts_with("urdf") => format!("urdf = {:?}", urdf.display().to_string()),
+            l if l.starts_with("duration") => "duration = 0.1".to_string(),
+            l => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("run_noted");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("light_knees.toml");
+    std::fs::write(&file, scene).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(0), "{stderr}");
+    let notes: Vec<&str> = stderr
+        .lines()
+        .filter(|l| l.starts_with("sandsim: note: "))
+        .collect();
+    assert_eq!(notes.len(), 1, "{stderr}");
+    assert!(
+        notes[0].contains("light_knees.toml: robots[0]: the servos of knee_lf")
+            && notes[0].contains("robots[0].armature"),
+        "{}",
+        notes[0]
+    );
+    assert!(dir.join("out/robot_quadruped.csv").exists());
 }

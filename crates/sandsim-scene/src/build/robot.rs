@@ -210,6 +210,9 @@ pub(crate) fn insert(
     if let Some(armature) = &r.armature {
         set_armature(&actuators, armature, world, &place)?;
     }
+    let notes = settling_note(&actuators, world, scene.simulation.timestep, &place)
+        .into_iter()
+        .collect();
     actuators.hold_current(world);
     let gait = r.controller.gait.map_joints(|_, joint| {
         actuators.index(joint).ok_or_else(|| {
@@ -269,7 +272,45 @@ pub(crate) fn insert(
         controller,
         root,
         feet,
+        notes,
     })
+}
+
+/// A note if some servos settle within half a step of `dt` (s), faster
+/// than the step can follow ([`Actuators::settling`]): the robot's motion
+/// then depends on the step. Half a step: a stiff velocity servo that just
+/// keeps a probe's speed (the paper's probes, `worlds/probes_urdf.toml`:
+/// 0.2 kg over 200 N s/m, one step) is no such case, a quadruped's light
+/// shank (0.17 ms at 1 ms, its work 6 % off) is.
+fn settling_note(
+    actuators: &Actuators,
+    world: &PhysicsWorld,
+    dt: f64,
+    place: &Place,
+) -> Option<String> {
+    let fast: Vec<_> = actuators
+        .settling(world)
+        .into_iter()
+        .filter(|s| s.time < 0.5 * dt)
+        .collect();
+    let quickest = fast.iter().min_by(|a, b| a.time.total_cmp(&b.time))?;
+    let joints: Vec<&str> = fast.iter().map(|s| s.joint.as_str()).collect();
+    Some(format!(
+        "{field}: the servos of {} settle within half of the {} ms step, faster than it can follow (joint {:?}: damping {} {} over an inertia of {:.2e} {}, every other joint free: {:.2} ms), so what the robot does depends on the step; give the joints their motors' armature ({field}.armature) or take a shorter step",
+        joints.join(", "),
+        dt * 1e3,
+        quickest.joint,
+        quickest.damping,
+        if quickest.linear {
+            "N s/m"
+        } else {
+            "N m s/rad"
+        },
+        quickest.inertia,
+        if quickest.linear { "kg" } else { "kg m^2" },
+        quickest.time * 1e3,
+        field = place.field,
+    ))
 }
 
 /// The vertices of `mesh` that lie on its convex hull (the only candidates

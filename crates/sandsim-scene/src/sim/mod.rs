@@ -129,6 +129,17 @@ impl Sim {
         &self.bodies
     }
 
+    /// What building the world noticed that is not an error, one line each
+    /// naming the scene field (e.g. `robots[0]: the servos of knee_lf ...
+    /// settle faster than the 1 ms step can follow ...`): empty for the
+    /// shipped worlds.
+    pub fn notes(&self) -> Vec<&str> {
+        self.robots
+            .iter()
+            .flat_map(|r| r.notes.iter().map(String::as_str))
+            .collect()
+    }
+
     /// The scene's robots, in scene order.
     pub fn robots(&self) -> &[SimRobot] {
         &self.robots

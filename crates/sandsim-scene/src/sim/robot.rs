@@ -35,6 +35,8 @@ pub struct SimRobot {
     /// The root link (no joint's child).
     pub(crate) root: RigidBodyHandle,
     pub(crate) feet: Vec<SimFoot>,
+    /// What the build noticed that is not an error (see [`Sim::notes`](crate::Sim::notes)).
+    pub(crate) notes: Vec<String>,
 }
 
 impl SimRobot {
