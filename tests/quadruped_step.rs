@@ -31,7 +31,7 @@ fn the_quadrupeds_trot_at_one_ms_is_its_trot_at_an_eighth() {
         // Measured against 1/16 ms (docs/convergence/quadruped): the largest
         // error at 1 ms 57 % of its bound (the left front foot's peak); at
         // 2 ms every figure within 3.0 % but the jitters (up to 11.5 %, an
-        // error of at most 0.034 N against the 0.23 N bound).
+        // error of at most 0.033 N against the 0.23 N bound).
         if !f.within[1] {
             misses.push(format!(
                 "{} at 1 ms: {} against {finest}",
