@@ -1,6 +1,7 @@
 //! A world whose servos settle within half its time step, faster than the
-//! step can follow, says so when it is built (`Sim::notes`, printed by `sandsim run`), naming the
-//! robot and the joints; the shipped robot worlds say nothing.
+//! step can follow, says so when it is built (`Sim::notes`, printed by
+//! `sandsim run`), naming the robot and the joints; the shipped robot worlds
+//! say nothing.
 use sandsim_acceptance::robot_scene;
 use sandsim_scene::Sim;
 

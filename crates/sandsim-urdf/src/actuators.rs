@@ -125,8 +125,13 @@ pub struct Settling {
     pub inertia: f64,
     /// The servo's damping gain: N m s/rad, or N s/m.
     pub damping: f64,
+}
+
+impl Settling {
     /// `inertia / damping`, s: the time constant of the servo's fast mode.
-    pub time: f64,
+    pub fn time(&self) -> f64 {
+        self.inertia / self.damping
+    }
 }
 
 /// Position (rad or m) and velocity (rad/s or m/s) of a joint.
@@ -201,8 +206,8 @@ impl Actuators {
     /// is not finite and non-negative or the joint is not a multibody link
     /// (impulse joints have none); nothing is changed then.
     ///
-    /// Call it before the first step: the multibody's mass matrix is rebuilt
-    /// every step, so a later call takes effect from the next one.
+    /// It takes effect from the next step (rapier rebuilds the multibody's
+    /// mass matrix every step).
     pub fn set_armature(&self, world: &mut PhysicsWorld, i: usize, armature: f64) -> bool {
         let Some(d) = self.drives.get(i) else {
             return false;
@@ -229,13 +234,11 @@ impl Actuators {
             .iter()
             .zip(joints::apparent_inertias(world, &handles))
             .filter_map(|(d, inertia)| {
-                let inertia = inertia?;
                 Some(Settling {
                     joint: d.name.clone(),
                     linear: d.linear,
-                    inertia,
+                    inertia: inertia?,
                     damping: d.gains.damping,
-                    time: inertia / d.gains.damping,
                 })
             })
             .collect()

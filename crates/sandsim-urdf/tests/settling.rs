@@ -26,9 +26,9 @@ fn the_slide_settles_in_the_foots_mass_over_its_damping() {
     // rapier's mass matrix is f32: 1e-6 of the mass.
     assert!((s.inertia - FOOT).abs() < 1e-6 * FOOT, "{}", s.inertia);
     assert!(
-        (s.time - FOOT / GAINS.damping).abs() < 1e-6 * s.time,
+        (s.time() - FOOT / GAINS.damping).abs() < 1e-6 * s.time(),
         "{}",
-        s.time
+        s.time()
     );
     // With an armature of twice the foot's mass it settles three times slower.
     assert!(actuators.set_armature(&mut world, 0, 2.0 * FOOT));

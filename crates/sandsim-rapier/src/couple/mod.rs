@@ -48,9 +48,9 @@ pub use solve::{LEADING_ROUNDS, LEADING_ROUNDS_MAX};
 ///
 /// Over several substeps rapier treats the servos within the step in ways
 /// the model leaves out (2.6 % on the test's leg at 4 substeps) and the
-/// quadruped's shanks (without their motors' armature) swing at 1 and 1.5: taken twice as mobile, a link is
-/// stable while the truth stays within 8/3 of the model, at the price of
-/// settling at about half the error per step.
+/// quadruped's shanks (without their motors' armature) swing at 1 and 1.5:
+/// taken twice as mobile, a link is stable while the truth stays within 8/3
+/// of the model, at the price of settling at about half the error per step.
 pub(crate) fn mobility_safety(substeps: f64) -> f64 {
     if substeps <= 1.0 {
         1.2

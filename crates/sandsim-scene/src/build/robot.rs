@@ -291,9 +291,9 @@ fn settling_note(
     let fast: Vec<_> = actuators
         .settling(world)
         .into_iter()
-        .filter(|s| s.time < 0.5 * dt)
+        .filter(|s| s.time() < 0.5 * dt)
         .collect();
-    let quickest = fast.iter().min_by(|a, b| a.time.total_cmp(&b.time))?;
+    let quickest = fast.iter().min_by(|a, b| a.time().total_cmp(&b.time()))?;
     let joints: Vec<&str> = fast.iter().map(|s| s.joint.as_str()).collect();
     Some(format!(
         "{field}: the servos of {} settle within half of the {} ms step, faster than it can follow (joint {:?}: damping {} {} over an inertia of {:.2e} {}, every other joint free: {:.2} ms), so what the robot does depends on the step; give the joints their motors' armature ({field}.armature) or take a shorter step",
@@ -308,7 +308,7 @@ fn settling_note(
         },
         quickest.inertia,
         if quickest.linear { "kg" } else { "kg m^2" },
-        quickest.time * 1e3,
+        quickest.time() * 1e3,
         field = place.field,
     ))
 }
