@@ -38,6 +38,7 @@ mod drag;
 mod evaluate;
 mod facets;
 mod frame;
+pub mod input;
 mod kernel;
 mod medium;
 pub mod mesh;

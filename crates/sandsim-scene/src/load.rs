@@ -2,6 +2,8 @@
 
 use std::path::Path;
 
+use sandsim_law::input;
+
 use crate::error::SceneError;
 use crate::model::Scene;
 
@@ -9,8 +11,10 @@ use crate::model::Scene;
 /// URDFs and tolerance ladders wait for [`Sim::build`](crate::Sim::build)).
 pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| SceneError::new(path, "", format!("cannot read the scene file: {e}")))?;
+    let cannot = |e: String| SceneError::new(path, "", format!("cannot read the scene file: {e}"));
+    let bytes =
+        input::read_bounded(path, input::SCENE_BYTES_MAX).map_err(|e| cannot(e.to_string()))?;
+    let text = input::utf8(bytes).map_err(cannot)?;
     parse(&text, path)
 }
 

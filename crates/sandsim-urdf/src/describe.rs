@@ -68,15 +68,8 @@ pub fn describe(
     resolution: impl Into<Resolution>,
 ) -> Result<RobotDescription, UrdfError> {
     let file = urdf.to_path_buf();
-    let text = std::fs::read_to_string(urdf).map_err(|e| UrdfError::Read {
-        file: file.clone(),
-        message: e.to_string(),
-    })?;
-    let mut robot = urdf_rs::read_from_string(&text).map_err(|e| UrdfError::Parse {
-        file: file.clone(),
-        message: e.to_string(),
-    })?;
-    check_values(&file, &robot)?;
+    let text = crate::validate::read(urdf)?;
+    let mut robot = crate::validate::parse(&text, &file)?;
     let folder = urdf.parent().unwrap_or(Path::new(".")).to_path_buf();
     // Resolve and check every mesh reference, visual and collision.
     for link in &mut robot.links {
@@ -89,11 +82,19 @@ pub fn describe(
         for geometry in geometries {
             if let Geometry::Mesh { filename, .. } = geometry {
                 let path = resolve(&file, &name, filename, &folder, packages)?;
-                if !path.is_file() {
+                if !path.exists() {
                     return Err(UrdfError::MeshMissing {
                         file: file.clone(),
                         link: name.clone(),
                         path,
+                    });
+                }
+                if !path.is_file() {
+                    return Err(UrdfError::MeshUnreadable {
+                        file: file.clone(),
+                        link: name.clone(),
+                        path,
+                        message: "not a regular file".into(),
                     });
                 }
                 *filename = path.to_string_lossy().into_owned();
@@ -172,7 +173,7 @@ pub fn pose(origin: &urdf_rs::Pose) -> Isometry3<f64> {
 fn link_pattern(pattern: &str) -> Result<Regex, UrdfError> {
     Regex::new(&format!("^(?:{pattern})$")).map_err(|e| UrdfError::BadPattern {
         pattern: pattern.to_string(),
-        message: e.to_string(),
+        message: sandsim_law::input::one_line(&e.to_string()),
     })
 }
 
@@ -194,12 +195,11 @@ fn match_links(
             }
         }
         if !any {
-            let links: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
             return Err(UrdfError::NoMatch {
                 file: file.to_path_buf(),
                 what,
                 pattern: pattern.clone(),
-                links: links.join(", "),
+                links: sandsim_law::input::listed(robot.links.iter().map(|l| l.name.as_str())),
             });
         }
     }
@@ -320,81 +320,4 @@ fn scaled(mesh: &TriMesh, s: Vector3<f64>) -> TriMesh {
             .map(|&[a, b, c]| if mirror { [a, c, b] } else { [a, b, c] })
             .collect(),
     }
-}
-
-/// Every number finite, every size and mass positive.
-fn check_values(file: &Path, robot: &urdf_rs::Robot) -> Result<(), UrdfError> {
-    let fail = |place: String, message: String| UrdfError::BadValue {
-        file: file.to_path_buf(),
-        place,
-        message,
-    };
-    let finite = |place: String, values: &[f64]| -> Result<(), UrdfError> {
-        match values.iter().find(|v| !v.is_finite()) {
-            Some(v) => Err(fail(place, format!("{v} is not a finite number"))),
-            None => Ok(()),
-        }
-    };
-    let origin = |place: String, o: &urdf_rs::Pose| -> Result<(), UrdfError> {
-        finite(place.clone() + " origin xyz", &o.xyz.0)?;
-        finite(place + " origin rpy", &o.rpy.0)
-    };
-    let geometry = |place: String, g: &Geometry| -> Result<(), UrdfError> {
-        let sizes: Vec<f64> = match g {
-            Geometry::Box { size } => size.0.to_vec(),
-            Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
-                vec![*radius, *length]
-            }
-            Geometry::Sphere { radius } => vec![*radius],
-            Geometry::Mesh { scale, .. } => {
-                if let Some(s) = scale {
-                    finite(place.clone() + " mesh scale", &s.0)?;
-                    if s.0.contains(&0.0) {
-                        return Err(fail(place + " mesh scale", "has a zero component".into()));
-                    }
-                }
-                vec![]
-            }
-        };
-        match sizes.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
-            Some(v) => Err(fail(place, format!("size {v} must be a positive number"))),
-            None => Ok(()),
-        }
-    };
-    for link in &robot.links {
-        let l = format!("link {:?}", link.name);
-        let i = &link.inertial;
-        origin(format!("{l} inertial"), &i.origin)?;
-        finite(format!("{l} inertial mass"), &[i.mass.value])?;
-        if i.mass.value < 0.0 {
-            return Err(fail(
-                format!("{l} inertial mass"),
-                format!("{} must not be negative", i.mass.value),
-            ));
-        }
-        let t = &i.inertia;
-        finite(
-            format!("{l} inertia"),
-            &[t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz],
-        )?;
-        for (k, v) in link.visual.iter().enumerate() {
-            origin(format!("{l} visual[{k}]"), &v.origin)?;
-            geometry(format!("{l} visual[{k}] geometry"), &v.geometry)?;
-        }
-        for (k, c) in link.collision.iter().enumerate() {
-            origin(format!("{l} collision[{k}]"), &c.origin)?;
-            geometry(format!("{l} collision[{k}] geometry"), &c.geometry)?;
-        }
-    }
-    for joint in &robot.joints {
-        let j = format!("joint {:?}", joint.name);
-        origin(j.clone(), &joint.origin)?;
-        finite(j.clone() + " axis", &joint.axis.xyz.0)?;
-        let lim = &joint.limit;
-        finite(
-            j.clone() + " limit",
-            &[lim.lower, lim.upper, lim.effort, lim.velocity],
-        )?;
-    }
-    Ok(())
 }

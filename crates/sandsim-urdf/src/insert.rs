@@ -109,6 +109,22 @@ impl RobotDescription {
             .iter()
             .map(|j| j.source_urdf_joint_index())
             .collect();
+        // A rigid body without mass does not move under impulses: with
+        // impulse joints every link the loader keeps is a body of its own.
+        if joints == JointModel::Impulse {
+            if let Some(&k) = link_of
+                .iter()
+                .find(|&&k| self.robot.links[k].inertial.mass.value == 0.0)
+            {
+                return Err(UrdfError::Inertia {
+                    file: self.urdf.clone(),
+                    link: self.robot.links[k].name.clone(),
+                    message: "has no mass: with joints = \"impulse\" each link is a rigid body \
+                              of its own and needs one (multibody joints take links without mass)"
+                        .into(),
+                });
+            }
+        }
         let (bodies, inserted): (Vec<RigidBodyHandle>, Vec<Option<JointHandle>>) = match joints {
             JointModel::Multibody => {
                 let h = loaded.insert_using_multibody_joints(
@@ -166,9 +182,9 @@ impl RobotDescription {
         for (index, link) in self.robot.links.iter().enumerate() {
             let Some(body) = links[index] else { continue };
             for collision in &link.collision {
-                if !matches!(collision.geometry, Geometry::Mesh { .. }) {
+                let Geometry::Mesh { filename, .. } = &collision.geometry else {
                     continue;
-                }
+                };
                 let mesh = geometry_mesh(&self.urdf, &link.name, &collision.geometry, None)?
                     .transformed(&pose(&collision.origin));
                 let points: Vec<_> = mesh
@@ -187,7 +203,7 @@ impl RobotDescription {
                 let degenerate = || UrdfError::MeshUnreadable {
                     file: self.urdf.clone(),
                     link: link.name.clone(),
-                    path: PathBuf::new(),
+                    path: PathBuf::from(filename),
                     message: "its convex hull is degenerate (flat or too few points)".into(),
                 };
                 let mut hull = ColliderBuilder::convex_hull(&points).ok_or_else(degenerate)?;
@@ -230,7 +246,7 @@ impl RobotDescription {
                 link: foot.link.clone(),
             })?;
             let mut colliders = Vec::new();
-            for part in &foot.parts {
+            for (k, part) in foot.parts.iter().enumerate() {
                 // A carrier for the granular force: it takes part in no
                 // contact or intersection test.
                 let handle = world.colliders.insert_with_parent(
@@ -242,10 +258,33 @@ impl RobotDescription {
                     &mut world.bodies,
                 );
                 sand.track_mesh(&world.colliders, handle, part.clone())
-                    .map_err(|e| UrdfError::BadValue {
-                        file: self.urdf.clone(),
-                        place: format!("foot link {:?}", foot.link),
-                        message: e.to_string(),
+                    .map_err(|e| {
+                        // Name the collision element and its file, not the
+                        // carrier collider.
+                        let message = match e {
+                            sandsim_rapier::PluginError::Shape { source, .. } => source.to_string(),
+                            e => e.to_string(),
+                        };
+                        let geometry = self.robot.links[foot.link_index]
+                            .collision
+                            .get(k)
+                            .map(|c| &c.geometry);
+                        match geometry {
+                            Some(Geometry::Mesh { filename, .. }) => UrdfError::MeshUnreadable {
+                                file: self.urdf.clone(),
+                                link: foot.link.clone(),
+                                path: PathBuf::from(filename),
+                                message,
+                            },
+                            _ => UrdfError::BadValue {
+                                file: self.urdf.clone(),
+                                place: format!(
+                                    "foot link {} collision[{k}] geometry",
+                                    crate::shown(&foot.link)
+                                ),
+                                message,
+                            },
+                        }
                     })?;
                 colliders.push(handle);
             }

@@ -7,7 +7,12 @@
 //! - every mesh a link references exists and can be read (`package://`
 //!   paths are resolved against the given package folders, e.g. `robots/`,
 //!   and the URDF's own folder);
-//! - every number is finite;
+//! - the file is a regular file, bounded in size and nesting;
+//! - every number is finite and within what rapier's f32 holds;
+//! - the links and joints form one tree (names unique, no unknown link, no
+//!   loop, one root), every link with mass has a positive-definite inertia
+//!   that a rigid body can have, and every joint that moves has mass beyond
+//!   it ([`validate`]);
 //! - every `feet` pattern (a regular expression matched against whole link
 //!   names) matches at least one link, and every foot link has collision
 //!   geometry.
@@ -37,6 +42,7 @@ mod error;
 pub mod gait;
 mod insert;
 mod joints;
+pub mod validate;
 
 pub use describe::{describe, pose, Foot, Resolution, RobotDescription};
 pub use error::UrdfError;
@@ -44,3 +50,4 @@ pub use insert::{
     FootHandles, JointHandle, JointModel, RobotHandles, HULL_VERTICES_MAX, ROBOT_GROUPS,
 };
 pub use rapier3d_urdf::urdf_rs;
+pub(crate) use sandsim_law::input::shown;

@@ -56,9 +56,11 @@ impl TriMesh {
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         let read = || {
-            std::fs::read(path).map_err(|source| MeshError::Io {
-                path: path.to_path_buf(),
-                source,
+            crate::input::read_bounded(path, crate::input::MESH_BYTES_MAX).map_err(|source| {
+                MeshError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                }
             })
         };
         match ext.as_deref() {

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Point3;
 use rapier3d::prelude::PhysicsWorld;
+use sandsim_law::input::{listed, shown};
 use sandsim_rapier::GranularForces;
 use sandsim_urdf::actuators::Actuators;
 use sandsim_urdf::controllers::Controller;
@@ -93,7 +94,7 @@ pub(crate) fn describe_robot(
         return Err(place.at("name", "must not be empty"));
     }
     if !taken.insert(name.clone()) {
-        return Err(place.at("name", format!("duplicate robot name {name:?}")));
+        return Err(place.at("name", format!("duplicate robot name {}", shown(&name))));
     }
     // The controller's joints must be actuated joints of this robot.
     r.controller.gait.map_joints(|key, joint| {
@@ -141,9 +142,10 @@ fn actuated(
     Err(place.at(
         field,
         format!(
-            "{name:?} is not an actuated joint of {} (its revolute, continuous and prismatic joints: {})",
+            "{} is not an actuated joint of {} (its revolute, continuous and prismatic joints: {})",
+            shown(name),
             d.urdf.display(),
-            names.join(", ")
+            listed(names)
         ),
     ))
 }
@@ -159,7 +161,10 @@ fn prismatic(
         Some(j) if j.joint_type == JointType::Prismatic => Ok(()),
         _ => Err(place.at(
             field,
-            format!("{name:?} must be a prismatic joint: the burrowing stroke is a length"),
+            format!(
+                "{} must be a prismatic joint: the burrowing stroke is a length",
+                shown(name)
+            ),
         )),
     }
 }

@@ -65,7 +65,7 @@ impl Scene {
             if !names.insert(b.name.as_str()) {
                 return Err(fail.at(
                     format!("bodies[{index}].name"),
-                    format!("duplicate body name {:?}", b.name),
+                    format!("duplicate body name {}", sandsim_law::input::shown(&b.name)),
                 ));
             }
             bodies.push(body);
@@ -142,7 +142,10 @@ fn simulation(s: &Simulation, fail: &Fail) -> Result<Vector3<f64>, SceneError> {
         return Err(fail.at(
             "simulation.gravity",
             format!(
-                "must point along -z (z is up, the free surface is horizontal), got {gravity:?}"
+                "must point along -z (z is up, the free surface is horizontal), got [{}, {}, {}]",
+                rules::num(gravity.x),
+                rules::num(gravity.y),
+                rules::num(gravity.z)
             ),
         ));
     }

@@ -127,11 +127,4 @@ impl Fail<'_> {
     }
 }
 
-/// A number for an error message: plain when readable, scientific otherwise.
-pub(crate) fn num(v: f64) -> String {
-    if v == 0.0 || (1e-4..1e7).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
+pub(crate) use sandsim_law::input::number as num;

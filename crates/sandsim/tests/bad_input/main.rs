@@ -9,6 +9,7 @@ use std::process::Command;
 mod meshes;
 mod robots;
 mod scenes;
+mod urdfs;
 
 /// A fresh folder for one test, under cargo's per-target temporary directory.
 pub fn workdir(name: &str) -> PathBuf {

@@ -133,3 +133,43 @@ fn a_good_mesh_loads() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["bodies"][0]["facets"], 4);
 }
+
+#[test]
+fn mesh_that_is_a_device() {
+    // zero.stl -> /dev/zero was read until memory ran out before.
+    let dir = workdir("mesh_device_source");
+    let link = dir.join("zero.stl");
+    std::os::unix::fs::symlink("/dev/zero", &link).unwrap();
+    let scene = mesh_scene(link.to_str().unwrap());
+    let line = rejects("mesh_dev_zero", &scene, &[], "bodies[0].mesh");
+    assert!(
+        line.contains("zero.stl: not a regular file (a device)"),
+        "{line}"
+    );
+}
+
+#[test]
+fn scene_file_that_is_a_fifo() {
+    // A FIFO was read forever; now refused before it is opened.
+    let dir = workdir("scene_fifo");
+    let fifo = dir.join("world.toml");
+    if !Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .is_ok_and(|s| s.success())
+    {
+        return; // no mkfifo here: nothing to test
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("force")
+        .arg(&fifo)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("world.toml") && stderr.contains("not a regular file (a FIFO)"),
+        "{stderr}"
+    );
+}

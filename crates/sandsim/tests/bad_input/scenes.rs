@@ -332,3 +332,15 @@ fn leading_rounds_out_of_range() {
     let scene = format!("[simulation]\nleading_rounds = -1\n{SPHERE}");
     rejects("leading_rounds_negative", &scene, &[], "leading_rounds");
 }
+
+#[test]
+fn gravity_off_the_vertical_says_which_vector() {
+    // The message showed the model's type, `[[0.0, 0.0, 1e-7]]`.
+    let line = rejects(
+        "gravity_upward",
+        &format!("[simulation]\ngravity = [0.0, 0.0, 1e-7]\n{SPHERE}"),
+        &[],
+        "simulation.gravity",
+    );
+    assert!(line.ends_with("got [0, 0, 1e-7]"), "{line}");
+}
