@@ -2,7 +2,7 @@
 //! summary, CSV files and plots, byte for byte.
 use sandsim::run::write_outputs;
 use sandsim_acceptance::robot_scene;
-use sandsim_scene::simulate;
+use sandsim_scene::{simulate, Outputs};
 
 #[test]
 fn two_runs_of_the_trotting_quadruped_are_bit_identical() {
@@ -13,8 +13,9 @@ fn two_runs_of_the_trotting_quadruped_are_bit_identical() {
     let mut files = Vec::new();
     for run in ["a", "b"] {
         let result = simulate(&scene, &mut []).unwrap();
-        let written = write_outputs(&result, &medium, &out.join(run)).unwrap();
-        files.push(written);
+        let mut outputs = Outputs::open(&out.join(run)).unwrap();
+        write_outputs(&result, &medium, &mut outputs).unwrap();
+        files.push(outputs.commit().unwrap());
     }
     assert_eq!(files[0].len(), files[1].len());
     assert!(files[0].iter().any(|p| p.ends_with("robot_quadruped.csv")));

@@ -51,8 +51,9 @@ pub use load::{load, parse};
 pub use model::Scene;
 pub use observer::Observer;
 pub use record::{
-    BodyRun, BodySummary, FootRun, FootSample, MAX_SAMPLES, REST_SPEED, Recorder, Recording,
-    RobotRun, RobotSample, RobotSummary, Sample, Summary, WriteError, file_stem,
+    BodyRun, BodySummary, FootRun, FootSample, MANIFEST, MAX_SAMPLES, Outputs, REST_SPEED,
+    Recorder, Recording, RobotRun, RobotSample, RobotSummary, STEM_MAX, Sample, Summary,
+    WriteError, file_stem,
 };
 /// The plugin's counters, as [`Sim::stats`] returns them.
 pub use sandsim_rapier::PluginStats;

@@ -1,13 +1,13 @@
 //! `sandsim run` and the default job: a world stepped with the recording, the
 //! ROS 2 link where asked for, and a progress bar; then its files and summary.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use sandsim_law::Medium;
 use sandsim_ros2::link::{LinkError, Ros2Link};
 use sandsim_scene::model::Ros2;
-use sandsim_scene::{Observer, Recorder, Recording, Scene, Sim, SimError};
+use sandsim_scene::{Observer, Outputs, Recorder, Recording, Scene, Sim, SimError};
 
 use crate::failure::Failure;
 use crate::plot::{xy_plot, Series};
@@ -40,6 +40,14 @@ pub fn sim_failure(file: &Path, e: SimError) -> Failure {
 /// Runs `scene` to its duration, writes its files and prints its summary.
 pub fn run_world(scene: &Scene, options: &RunOptions) -> Result<(), Failure> {
     let mut sim = Sim::build(scene)?;
+    // An unusable --out is found before the simulation, not after it (and
+    // after the build: bad input writes nothing, not even the folder).
+    let mut outputs = Outputs::open(options.out).map_err(|e| {
+        Failure::Input(format!(
+            "--out: {}",
+            sandsim_law::input::one_line(&e.to_string())
+        ))
+    })?;
     for note in sim.notes() {
         eprintln!("sandsim: note: {}: {note}", scene.file.display());
     }
@@ -75,7 +83,8 @@ pub fn run_world(scene: &Scene, options: &RunOptions) -> Result<(), Failure> {
     }
     let wall_time = started.elapsed().as_secs_f64();
     let recording = recorder.finish(&sim);
-    let written = write_outputs(&recording, sim.medium(), options.out)?;
+    write_outputs(&recording, sim.medium(), &mut outputs)?;
+    let written = outputs.commit().map_err(|e| Failure::Runtime(e.into()))?;
     let summary = options
         .json
         .then(|| serde_json::to_value(recording.summary()))
@@ -96,18 +105,14 @@ pub fn run_world(scene: &Scene, options: &RunOptions) -> Result<(), Failure> {
 /// `force_<body>.svg` per body, and per robot `robot_<robot>.csv` (base
 /// position and each foot's force and depth against time) and
 /// `feet_<robot>.svg` (each foot's vertical force against time) into `out`;
-/// returns the files written.
-pub fn write_outputs(
-    run: &Recording,
-    medium: &Medium,
-    out: &Path,
-) -> Result<Vec<PathBuf>, Failure> {
+/// staged in `out` until its commit.
+pub fn write_outputs(run: &Recording, medium: &Medium, out: &mut Outputs) -> Result<(), Failure> {
     let io = |e: sandsim_scene::WriteError| Failure::Runtime(e.into());
-    let mut written = vec![run.write_summary(out).map_err(io)?];
+    run.write_summary(out).map_err(io)?;
     let stems = run.body_stems();
     for (i, b) in run.bodies.iter().enumerate() {
-        written.push(run.write_body_csv(out, i, &stems[i]).map_err(io)?);
-        let force_path = out.join(format!("force_{}.svg", stems[i]));
+        run.write_body_csv(out, i, &stems[i]).map_err(io)?;
+        let force_path = out.path_for(&format!("force_{}.svg", stems[i]));
         let mut series = vec![Series {
             label: format!("{}: granular force (vertical)", b.name),
             // In the sand only: above it the force is zero.
@@ -143,12 +148,11 @@ pub fn write_outputs(
             "vertical granular force (N)",
             &series,
         )?;
-        written.push(force_path);
     }
     let robot_stems = run.robot_stems();
     for (i, r) in run.robots.iter().enumerate() {
-        written.push(run.write_robot_csv(out, i, &robot_stems[i]).map_err(io)?);
-        let plot = out.join(format!("feet_{}.svg", robot_stems[i]));
+        run.write_robot_csv(out, i, &robot_stems[i]).map_err(io)?;
+        let plot = out.path_for(&format!("feet_{}.svg", robot_stems[i]));
         let series: Vec<Series> = r
             .feet
             .iter()
@@ -171,12 +175,11 @@ pub fn write_outputs(
             "vertical granular force (N)",
             &series,
         )?;
-        written.push(plot);
     }
     if run.bodies.is_empty() {
-        return Ok(written);
+        return Ok(());
     }
-    let depth_path = out.join("depth.svg");
+    let depth_path = out.path_for("depth.svg");
     let series: Vec<Series> = run
         .bodies
         .iter()
@@ -195,8 +198,7 @@ pub fn write_outputs(
         "depth (m)",
         &series,
     )?;
-    written.push(depth_path);
-    Ok(written)
+    Ok(())
 }
 
 /// Simulates `scene` to its duration with the recording alone.

@@ -1,33 +1,20 @@
-//! A recording's files: `summary.json` and one CSV per body and per robot.
+//! A recording's files: `summary.json` and one CSV per body and per robot,
+//! staged in the run's [`Outputs`].
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
+use super::outputs::{Outputs, WriteError};
 use super::run::Recording;
 
-/// A file of a recording could not be written.
-#[derive(Debug, thiserror::Error)]
-#[error("cannot {what} {}: {reason}", path.display())]
-pub struct WriteError {
-    /// `create` (a folder) or `write` (a file).
-    pub what: &'static str,
-    /// The path.
-    pub path: PathBuf,
-    /// Why (in the message, not a separate cause: printed once).
-    pub reason: std::io::Error,
-}
+/// Longest file stem made of a name, characters (file systems take 255
+/// bytes; the stem has a prefix, a suffix and an index to make room for).
+pub const STEM_MAX: usize = 64;
 
-fn write(path: PathBuf, text: String) -> Result<PathBuf, WriteError> {
-    std::fs::write(&path, text).map_err(|reason| WriteError {
-        what: "write",
-        path: path.clone(),
-        reason,
-    })?;
-    Ok(path)
-}
-
-/// A file name made of a name's letters, digits, `-` and `_` (others become `_`).
+/// A file name made of a name's letters, digits, `-` and `_` (others become
+/// `_`), cut to [`STEM_MAX`] characters.
 pub fn file_stem(name: &str) -> String {
     name.chars()
+        .take(STEM_MAX)
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
                 c
@@ -123,30 +110,35 @@ impl Recording {
         text
     }
 
-    /// Writes `summary.json` into `out` (created if need be).
-    pub fn write_summary(&self, out: &Path) -> Result<PathBuf, WriteError> {
-        std::fs::create_dir_all(out).map_err(|reason| WriteError {
-            what: "create",
-            path: out.to_path_buf(),
-            reason,
-        })?;
+    /// Stages `summary.json` in `out`.
+    pub fn write_summary(&self, out: &mut Outputs) -> Result<PathBuf, WriteError> {
         let json = serde_json::to_string_pretty(&self.summary()).map_err(|e| WriteError {
             what: "write",
-            path: out.join("summary.json"),
+            path: out.dir().join("summary.json"),
             reason: e.into(),
         })?;
-        write(out.join("summary.json"), json + "\n")
+        out.stage("summary.json", json + "\n")
     }
 
-    /// Writes body `i`'s CSV into `out` as `<stem>.csv` (`stem` from
+    /// Stages body `i`'s CSV in `out` as `<stem>.csv` (`stem` from
     /// [`Recording::body_stems`]). Panics if `i` is not a body.
-    pub fn write_body_csv(&self, out: &Path, i: usize, stem: &str) -> Result<PathBuf, WriteError> {
-        write(out.join(format!("{stem}.csv")), self.body_csv(i))
+    pub fn write_body_csv(
+        &self,
+        out: &mut Outputs,
+        i: usize,
+        stem: &str,
+    ) -> Result<PathBuf, WriteError> {
+        out.stage(&format!("{stem}.csv"), self.body_csv(i))
     }
 
-    /// Writes robot `i`'s CSV into `out` as `robot_<stem>.csv` (`stem` from
+    /// Stages robot `i`'s CSV in `out` as `robot_<stem>.csv` (`stem` from
     /// [`Recording::robot_stems`]). Panics if `i` is not a robot.
-    pub fn write_robot_csv(&self, out: &Path, i: usize, stem: &str) -> Result<PathBuf, WriteError> {
-        write(out.join(format!("robot_{stem}.csv")), self.robot_csv(i))
+    pub fn write_robot_csv(
+        &self,
+        out: &mut Outputs,
+        i: usize,
+        stem: &str,
+    ) -> Result<PathBuf, WriteError> {
+        out.stage(&format!("robot_{stem}.csv"), self.robot_csv(i))
     }
 }

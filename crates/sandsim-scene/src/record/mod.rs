@@ -2,12 +2,14 @@
 //! figures (depths, rest, forces, distance, work), the summary and the CSV files.
 
 mod files;
+mod outputs;
 mod run;
 mod summary;
 
 use nalgebra::Vector3;
 
-pub use files::{WriteError, file_stem};
+pub use files::{STEM_MAX, file_stem};
+pub use outputs::{MANIFEST, Outputs, WriteError};
 pub use run::{BodyRun, FootRun, FootSample, Recording, RobotRun, RobotSample, Sample};
 pub use summary::{BodySummary, RobotSummary, Summary};
 
