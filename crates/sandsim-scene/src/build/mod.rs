@@ -30,6 +30,9 @@ impl Sim {
         world.gravity = vector_to_rapier(&checked.gravity);
         world.integration_parameters.dt = scene.simulation.timestep as f32;
         world.integration_parameters.num_solver_iterations = scene.simulation.substeps as usize;
+        // rapier caps every body's speed at 400 m/s by default, silently; a
+        // scene's speeds are bounded by its own checks (SPEED_MAX) instead.
+        world.integration_parameters.normalized_max_linear_velocity = f32::MAX;
         let floor = scene.medium.floor;
         if let Some(floor) = floor {
             // A slab 2 m thick and 2 km wide whose top is the floor.
