@@ -4,7 +4,7 @@
 //! optimised); run once, its figures in docs/soak.md:
 //! `cargo test --release -p sandsim-acceptance --test soak -- --ignored --nocapture`
 //! (`SANDSIM_SOAK_SECONDS` shortens it).
-use sandsim_scene::{Observer, ObserverError, Outputs, Recorder, Sim};
+use sandsim_scene::{FootSample, Observer, ObserverError, Outputs, Recorder, RobotSample, Sim};
 
 /// Length of a window over which the largest energy is compared, s.
 const WINDOW: f64 = 600.0;
@@ -157,11 +157,20 @@ fn the_hexapod_walks_an_hour_with_its_energy_bounded() {
             "{w:?}"
         );
     }
-    // Memory flat after the first window: the recording keeps at most
-    // MAX_SAMPLES samples (20 000 of 6 feet, under 3 MB), nothing grows per step.
+    // Memory flat after the first window but for the recording, which keeps
+    // at most MAX_SAMPLES robot samples spread over the run (each with its
+    // feet's vector and the allocator's 16 bytes): it fills as the run goes.
+    let feet = recording.robots[0].feet.len();
+    let samples_kb = (sandsim_scene::MAX_SAMPLES
+        * (std::mem::size_of::<RobotSample>() + feet * std::mem::size_of::<FootSample>() + 16))
+        / 1024;
+    println!("the recording's samples at most {samples_kb} kB");
     let settled = energy.windows[0].resident_kb;
     let last = energy.windows.last().expect("a window").resident_kb;
-    assert!(last <= settled + 4096, "resident {settled} kB -> {last} kB");
+    assert!(
+        last <= settled + samples_kb as u64,
+        "resident {settled} kB -> {last} kB (the samples {samples_kb} kB)"
+    );
     // The outputs complete: the summary parses, the CSV has every sample.
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

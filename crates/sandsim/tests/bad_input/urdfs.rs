@@ -33,7 +33,7 @@ const HIP: &str = r#"<origin xyz="0 0 -0.02"/><axis xyz="0 1 0"/>"#;
 
 /// Runs `sandsim force` on a scene of the robot `urdf`; returns the line.
 fn refuses(name: &str, urdf: &str) -> String {
-    let scene = "[[robots]]\nurdf = \"r.urdf\"\nposition = [0.0, 0.0, 0.5]\nfeet = [\"leg\"]\n";
+    let scene = SCENE;
     let line = rejects(
         name,
         scene,
@@ -44,23 +44,27 @@ fn refuses(name: &str, urdf: &str) -> String {
     line
 }
 
-#[test]
-fn the_two_link_robot_itself_is_accepted() {
-    // Every refusal below is of a change to this robot, which is good.
-    let dir = workdir("two_links_accepted");
-    std::fs::write(dir.join("r.urdf"), two_links(LEG, HIP, "")).unwrap();
-    let scene = "[[robots]]\nurdf = \"r.urdf\"\nposition = [0.0, 0.0, 0.5]\nfeet = [\"leg\"]\n";
-    std::fs::write(dir.join("world.toml"), scene).unwrap();
+/// The robot's scene: `r.urdf` at 0.5 m, its foot `leg`.
+const SCENE: &str = "[[robots]]\nurdf = \"r.urdf\"\nposition = [0.0, 0.0, 0.5]\nfeet = [\"leg\"]\n";
+
+/// `sandsim force` accepts the robot `urdf`.
+fn accepts(name: &str, urdf: &str) {
+    let dir = workdir(name);
+    std::fs::write(dir.join("r.urdf"), urdf).unwrap();
+    std::fs::write(dir.join("world.toml"), SCENE).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
         .args(["force", "world.toml", "--json"])
         .current_dir(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{name}: {stderr}");
+}
+
+#[test]
+fn the_two_link_robot_itself_is_accepted() {
+    // Every refusal below is of a change to this robot, which is good.
+    accepts("two_links_accepted", &two_links(LEG, HIP, ""));
 }
 
 #[test]
@@ -276,21 +280,8 @@ fn urdf_with_impulse_joints_and_a_link_without_mass() {
     // with multibody joints; the loader keeps it as a link of its own.
     let extra = "<link name=\"frame\"><visual><geometry><box size=\"0.01 0.01 0.01\"/></geometry></visual></link><joint name=\"mount\" type=\"fixed\"><parent link=\"leg\"/><child link=\"frame\"/></joint>";
     let urdf = two_links(LEG, HIP, extra);
-    let dir = workdir("urdf_massless_frame_multibody");
-    std::fs::write(dir.join("r.urdf"), &urdf).unwrap();
-    let scene = "[[robots]]\nurdf = \"r.urdf\"\nposition = [0.0, 0.0, 0.5]\nfeet = [\"leg\"]\n";
-    std::fs::write(dir.join("world.toml"), scene).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .args(["force", "world.toml", "--json"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let impulse = format!("{scene}joints = \"impulse\"\ncoupling = \"links\"\n");
+    accepts("urdf_massless_frame_multibody", &urdf);
+    let impulse = format!("{SCENE}joints = \"impulse\"\ncoupling = \"links\"\n");
     let line = rejects(
         "urdf_massless_frame_impulse",
         &impulse,
@@ -353,7 +344,7 @@ fn urdf_invalid_utf8_says_where() {
     let mut bytes = urdf.into_bytes();
     let at = bytes.iter().position(|&b| b == 1).unwrap();
     bytes[at] = 0xff;
-    let scene = "[[robots]]\nurdf = \"r.urdf\"\nposition = [0.0, 0.0, 0.5]\nfeet = [\"leg\"]\n";
+    let scene = SCENE;
     let line = rejects("urdf_utf8", scene, &[("r.urdf", &bytes)], "robots[0].urdf");
     assert!(
         line.contains(&format!("invalid UTF-8 at line 15, byte {at}")),
@@ -429,7 +420,7 @@ fn urdf_foot_mesh_not_closed_names_its_file() {
         facet(o, x, z),
         facet(o, z, y)
     );
-    let scene = "[[robots]]\nurdf = \"r.urdf\"\nposition = [0.0, 0.0, 0.5]\nfeet = [\"leg\"]\n";
+    let scene = SCENE;
     let line = rejects(
         "urdf_open_foot_mesh",
         scene,
