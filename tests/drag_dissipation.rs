@@ -9,8 +9,8 @@ use sandsim_law::Effect;
 use sandsim_scene::model::{Body, ShapeKind as Shape, Vec3};
 use sandsim_scene::{Observer, ObserverError, Sim};
 
-/// Per step, the largest rise of one body's mechanical energy (J) and the
-/// energy at the start (J).
+/// Per body, the largest rise of its mechanical energy in a step beyond the
+/// step's f32 rounding (J), its energy at the start and at the last step (J).
 struct Energy {
     last: Vec<f64>,
     first: Vec<f64>,
@@ -39,7 +39,11 @@ impl Observer for Energy {
     fn after_step(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
         let now = energies(sim);
         for (i, e) in now.iter().enumerate() {
-            self.rise[i] = self.rise[i].max(e - self.last[i]);
+            // rapier's energies are f32: a step's rounding is within 1e-6 of
+            // the energy then (f32's 6e-8, a few operations), or 1e-6 J (a
+            // micrometre of a 0.1 kg body's weight) where it is near zero.
+            let rounding = 1e-6 * e.abs().max(self.last[i].abs()) + 1e-6;
+            self.rise[i] = self.rise[i].max(e - self.last[i] - rounding);
         }
         self.last = now;
         Ok(())
@@ -99,12 +103,9 @@ fn shoot(speed: f64, tumbling_box: bool) {
     sim.run(&mut [&mut recorder, &mut energy]).unwrap();
     let run = recorder.finish(&sim);
     for (i, b) in run.bodies.iter().enumerate() {
-        // rapier's energies are f32: a step's rounding is within 1e-6 of
-        // the body's starting energy (f32's 6e-8, a few operations).
-        let rounding = 1e-6 * energy.first[i].abs();
         assert!(
-            energy.rise[i] <= rounding,
-            "{speed} m/s, {}: energy rose by {} J in a step",
+            energy.rise[i] <= 0.0,
+            "{speed} m/s, {}: energy rose by {} J beyond its rounding in a step",
             b.name,
             energy.rise[i]
         );
@@ -127,10 +128,11 @@ fn shoot(speed: f64, tumbling_box: bool) {
 
 #[test]
 fn a_sphere_a_cylinder_and_a_tumbling_box_never_gain_energy_up_to_1e4_m_s() {
-    // Each alone in its world: the test is of the medium, not of rapier's
-    // contacts between bodies (three bodies shot together at 1 000 m/s meet:
-    // the box, deflected off the cylinder, gained 1.2 J of spin in one step
-    // from rapier's recovery of their penetration).
+    // The sphere and cylinder fall straight down 10 cm apart and never meet;
+    // the box, moving sideways, is shot alone: the test is of the medium,
+    // not of rapier's contacts between bodies (shot in with the others at
+    // 1 000 m/s, the box hit the cylinder and gained 1.2 J of spin in one
+    // step from rapier's recovery of their penetration).
     for speed in [100.0, 400.0, 700.0, 1000.0, 3000.0, 1e4] {
         shoot(speed, false);
         shoot(speed, true);

@@ -1,7 +1,7 @@
 //! The default hexapod walks an hour of simulated time at dt = 1 ms with its
 //! energy bounded, no non-finite state, memory flat and its outputs
 //! complete. Ignored (an hour of simulated time is minutes of wall time even
-//! optimised); run once, its figures in docs/soak.md:
+//! optimised); run once, its figures in docs/robustness.md:
 //! `cargo test --release -p sandsim-acceptance --test soak -- --ignored --nocapture`
 //! (`SANDSIM_SOAK_SECONDS` shortens it).
 use sandsim_scene::{FootSample, Observer, ObserverError, Outputs, Recorder, RobotSample, Sim};
@@ -27,18 +27,19 @@ struct Window {
     mechanical_max: f64,
     height_min: f64,
     height_max: f64,
-    /// Resident memory at the window's end, kB (/proc/self/statm).
+    /// Resident memory at the window's end, kB (/proc/self/status).
     resident_kb: u64,
 }
 
 fn resident_kb() -> u64 {
-    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
-    let pages: u64 = statm
-        .split_whitespace()
-        .nth(1)
-        .and_then(|p| p.parse().ok())
-        .unwrap_or(0);
-    pages * 4
+    // VmRSS of /proc/self/status, in kB (Linux).
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmRSS:"))
+        .and_then(|v| v.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0)
 }
 
 impl Observer for Energy {
@@ -94,7 +95,7 @@ impl Observer for Energy {
 }
 
 #[test]
-#[ignore = "an hour of simulated time: run once with --release (docs/soak.md)"]
+#[ignore = "an hour of simulated time: run once with --release (docs/robustness.md)"]
 fn the_hexapod_walks_an_hour_with_its_energy_bounded() {
     let seconds: f64 = std::env::var("SANDSIM_SOAK_SECONDS")
         .ok()

@@ -60,6 +60,11 @@ pub fn urdf(data: &[u8]) {
     if std::fs::create_dir_all(&dir).is_err() {
         return;
     }
+    // The repository's robots/ beside the scene: `package://` meshes (the
+    // hexapod's C-legs) resolve, and such robots are built too.
+    let robots = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
+    #[cfg(unix)]
+    let _ = std::os::unix::fs::symlink(&robots, dir.join("robots"));
     let urdf = dir.join("r.urdf");
     if std::fs::write(&urdf, text).is_err() {
         return;

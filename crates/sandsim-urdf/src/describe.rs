@@ -108,7 +108,7 @@ pub fn describe(
         if !(edge.is_finite() && *edge > 0.0) {
             return Err(UrdfError::BadValue {
                 file: file.clone(),
-                place: format!("resolution for links {pattern:?}"),
+                place: format!("resolution for links {}", crate::shown(pattern)),
                 message: format!("facet edge must be a positive length in m, got {edge}"),
             });
         }
@@ -255,7 +255,7 @@ pub(crate) fn geometry_mesh(
 ) -> Result<TriMesh, UrdfError> {
     let bad = |e: MeshError| UrdfError::BadValue {
         file: file.to_path_buf(),
-        place: format!("link {link:?} collision geometry"),
+        place: format!("link {} collision geometry", crate::shown(link)),
         message: e.to_string(),
     };
     let at = |size: f64| edge.unwrap_or(size / 50.0);
@@ -273,7 +273,7 @@ pub(crate) fn geometry_mesh(
             sandsim_rapier::shapes::shape_mesh(&capsule, at(*radius)).map_err(|e| {
                 UrdfError::BadValue {
                     file: file.to_path_buf(),
-                    place: format!("link {link:?} collision capsule"),
+                    place: format!("link {} collision capsule", crate::shown(link)),
                     message: e.to_string(),
                 }
             })

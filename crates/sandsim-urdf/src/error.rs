@@ -18,15 +18,13 @@ pub enum UrdfError {
     },
     /// Elements nested deeper than [`NESTING_MAX`](crate::validate::xml::NESTING_MAX).
     #[error(
-        "{file}: line {line}: elements nested {depth} deep, more than the {} read",
+        "{file}: elements nested {depth} deep, more than the {} read",
         crate::validate::xml::NESTING_MAX
     )]
     TooDeep {
         /// The URDF file.
         file: PathBuf,
-        /// The line of the element past the limit (from 1).
-        line: usize,
-        /// Its depth.
+        /// The depth reached.
         depth: usize,
     },
     /// The URDF file is not valid URDF.

@@ -99,6 +99,11 @@ impl RobotDescription {
         let options = UrdfLoaderOptions {
             shift: isometry_to_rapier(world_from_root),
             make_roots_fixed: fixed_root,
+            // rapier's loader drops an empty root on a fixed joint and welds
+            // its child to the world, whatever `make_roots_fixed` says: a
+            // mobile robot's `base_footprint` would pin it. Empty links stay
+            // (a multibody takes links without mass) and the scene decides.
+            squeeze_empty_fixed_links: false,
             ..UrdfLoaderOptions::default()
         };
         let folder = self.urdf.parent().unwrap_or(Path::new("."));

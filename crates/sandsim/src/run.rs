@@ -112,7 +112,9 @@ pub fn write_outputs(run: &Recording, medium: &Medium, out: &mut Outputs) -> Res
     let stems = run.body_stems();
     for (i, b) in run.bodies.iter().enumerate() {
         run.write_body_csv(out, i, &stems[i]).map_err(io)?;
-        let force_path = out.path_for(&format!("force_{}.svg", stems[i]));
+        let force_path = out
+            .path_for(&format!("force_{}.svg", stems[i]))
+            .map_err(io)?;
         let mut series = vec![Series {
             label: format!("{}: granular force (vertical)", b.name),
             // In the sand only: above it the force is zero.
@@ -152,7 +154,9 @@ pub fn write_outputs(run: &Recording, medium: &Medium, out: &mut Outputs) -> Res
     let robot_stems = run.robot_stems();
     for (i, r) in run.robots.iter().enumerate() {
         run.write_robot_csv(out, i, &robot_stems[i]).map_err(io)?;
-        let plot = out.path_for(&format!("feet_{}.svg", robot_stems[i]));
+        let plot = out
+            .path_for(&format!("feet_{}.svg", robot_stems[i]))
+            .map_err(io)?;
         let series: Vec<Series> = r
             .feet
             .iter()
@@ -179,7 +183,7 @@ pub fn write_outputs(run: &Recording, medium: &Medium, out: &mut Outputs) -> Res
     if run.bodies.is_empty() {
         return Ok(());
     }
-    let depth_path = out.path_for("depth.svg");
+    let depth_path = out.path_for("depth.svg").map_err(io)?;
     let series: Vec<Series> = run
         .bodies
         .iter()

@@ -111,7 +111,7 @@ fn a_run_that_cannot_write_leaves_the_earlier_outputs() {
     let world = spheres(&dir, &["a", "b"]);
     assert!(run(&world, &out).status.success());
     let before = contents(&out);
-    // Files of at most 8 kB (the CSVs are larger): with SIGXFSZ ignored a
+    // Files of at most 4 kB (sh counts 512-byte blocks; the CSVs are larger): with SIGXFSZ ignored a
     // write fails as on a full disk; with it, the process is killed midway.
     for trap in ["trap '' XFSZ;", ""] {
         let script = format!("{trap} ulimit -f 8; exec \"$0\" run \"$1\" --out \"$2\"",);

@@ -25,20 +25,24 @@ pub fn file_stem(name: &str) -> String {
         .collect()
 }
 
-/// File stems for `names`, with the index appended where two would clash.
+/// File stems for `names`, with the index appended where two would clash
+/// (and again, until no two do: `a b`, `a_b` and `a_b_1` give `a_b_0`,
+/// `a_b_1_1`... never two of one stem).
 fn unique_stems<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
     let plain: Vec<String> = names.map(file_stem).collect();
-    plain
-        .iter()
-        .enumerate()
-        .map(|(i, stem)| {
-            if plain.iter().filter(|s| *s == stem).count() > 1 {
-                format!("{stem}_{i}")
-            } else {
-                stem.clone()
-            }
-        })
-        .collect()
+    let mut stems: Vec<String> = Vec::with_capacity(plain.len());
+    for (i, stem) in plain.iter().enumerate() {
+        let mut candidate = if plain.iter().filter(|s| *s == stem).count() > 1 {
+            format!("{stem}_{i}")
+        } else {
+            stem.clone()
+        };
+        while stems.contains(&candidate) || (candidate != *stem && plain.contains(&candidate)) {
+            candidate = format!("{candidate}_{i}");
+        }
+        stems.push(candidate);
+    }
+    stems
 }
 
 /// Cells in scientific notation, one row.
@@ -140,5 +144,21 @@ impl Recording {
         stem: &str,
     ) -> Result<PathBuf, WriteError> {
         out.stage(&format!("robot_{stem}.csv"), self.robot_csv(i))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::unique_stems;
+
+    #[test]
+    fn stems_never_clash() {
+        let names = ["a b", "a_b", "a_b_1", "c"];
+        let stems = unique_stems(names.into_iter());
+        let mut sorted = stems.clone();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), names.len(), "{stems:?}");
+        assert_eq!(stems[3], "c");
     }
 }

@@ -1,9 +1,11 @@
 //! A run's output folder, written all or nothing: the folder is checked
 //! before the run (so that an unusable one is found before the simulation,
 //! not after it), every file is written under a temporary name and renamed
-//! into place only once all of them are complete, and a manifest lists the
-//! run's own files, so that the files of an earlier run that this one does
-//! not write are removed and no one else's file is touched.
+//! into place only once all of them are complete (a failure while writing
+//! leaves the earlier files as they were; the renames, within one folder,
+//! take microseconds), and a manifest lists the run's own files, so that the
+//! files of an earlier run that this one does not write are removed and no
+//! one else's file is touched.
 
 use std::path::{Path, PathBuf};
 
@@ -22,6 +24,9 @@ pub struct WriteError {
 
 /// The file in an output folder that lists the run's files, one per line.
 pub const MANIFEST: &str = "manifest.txt";
+
+/// What marks a staged file's name, before the staging process's id.
+const PARTIAL: &str = ".sandsim-partial-";
 
 /// First line of the manifest.
 const MANIFEST_HEADER: &str = "# the files of the sandsim run that wrote this folder";
@@ -81,9 +86,24 @@ impl Outputs {
 
     /// The temporary path to write the file `name` to (it is renamed to
     /// `name` at the commit); registers `name`.
-    pub fn path_for(&mut self, name: &str) -> PathBuf {
+    ///
+    /// # Errors
+    /// [`WriteError`] when `name` is not a plain file name, is the
+    /// manifest's, or was staged already (two outputs of one name would
+    /// overwrite each other).
+    pub fn path_for(&mut self, name: &str) -> Result<PathBuf, WriteError> {
+        let plain = Path::new(name).file_name().is_some_and(|f| f == name) && !name.contains('\n');
+        if !plain || name == MANIFEST || self.names.iter().any(|n| n == name) {
+            return Err(WriteError {
+                what: "write",
+                path: self.dir.join(name),
+                reason: std::io::Error::other(
+                    "another output of the run has this name (rename a body or robot)",
+                ),
+            });
+        }
         self.names.push(name.to_string());
-        self.temporary(name)
+        Ok(self.temporary(name))
     }
 
     /// Writes `text` as the file `name` (staged until the commit).
@@ -91,7 +111,7 @@ impl Outputs {
     /// # Errors
     /// [`WriteError`] naming the file.
     pub fn stage(&mut self, name: &str, text: impl AsRef<[u8]>) -> Result<PathBuf, WriteError> {
-        let path = self.path_for(name);
+        let path = self.path_for(name)?;
         std::fs::write(&path, text).map_err(|reason| WriteError {
             what: "write",
             path: self.dir.join(name),
@@ -138,7 +158,7 @@ impl Outputs {
 
     fn temporary(&self, name: &str) -> PathBuf {
         self.dir
-            .join(format!(".{name}.partial-{}", std::process::id()))
+            .join(format!(".{name}{PARTIAL}{}", std::process::id()))
     }
 
     /// The plain file names of the folder's previous manifest (none if it
@@ -162,8 +182,8 @@ impl Outputs {
 }
 
 /// Removes the staged files of runs that were killed before their commit
-/// (`.NAME.partial-PID` of a process that no longer exists; Linux only,
-/// where /proc tells).
+/// (`.NAME.sandsim-partial-PID` of a process that no longer exists; Linux
+/// only, where /proc tells).
 fn remove_orphans(dir: &Path) {
     if !Path::new("/proc/self").exists() {
         return;
@@ -175,7 +195,7 @@ fn remove_orphans(dir: &Path) {
         let name = entry.file_name().to_string_lossy().into_owned();
         let pid = name
             .strip_prefix('.')
-            .and_then(|n| n.rsplit_once(".partial-"))
+            .and_then(|n| n.rsplit_once(PARTIAL))
             .map(|(_, pid)| pid);
         if let Some(pid) = pid.filter(|p| !p.is_empty() && p.bytes().all(|b| b.is_ascii_digit())) {
             if !Path::new("/proc").join(pid).exists() {
@@ -222,6 +242,10 @@ mod tests {
         let mut first = Outputs::open(&dir).unwrap();
         first.stage("a.csv", "1").unwrap();
         first.stage("b.csv", "1").unwrap();
+        // Two outputs of one name, or one that is not a plain name, refused.
+        assert!(first.stage("a.csv", "again").is_err());
+        assert!(first.stage("../x.csv", "out").is_err());
+        assert!(first.stage(MANIFEST, "fake").is_err());
         first.commit().unwrap();
         std::fs::write(dir.join("notes.txt"), "mine").unwrap();
         let mut second = Outputs::open(&dir).unwrap();

@@ -19,6 +19,12 @@ use crate::UrdfError;
 /// 1e-7), so a smaller moment may come out zero or negative there.
 pub const CONDITION_MIN: f64 = 1e-6;
 
+/// Smallest positive mass of a link, kg, and smallest principal moment of
+/// its inertia, kg m^2: rapier holds them and their inverses in f32.
+pub const MASS_MIN: f64 = 1e-9;
+/// See [`MASS_MIN`].
+pub const MOMENT_MIN: f64 = 1e-18;
+
 /// How far the principal moments may miss the triangle inequality, as a
 /// fraction of their sum: tensors printed to six digits round by up to
 /// 1e-6 of their entries.
@@ -46,6 +52,15 @@ pub(crate) fn check(file: &Path, robot: &urdf_rs::Robot, tree: &Tree) -> Result<
             }
             continue;
         }
+        if i.mass.value < MASS_MIN {
+            return Err(fail(
+                &link.name,
+                format!(
+                    "mass {} kg is below the smallest rapier's f32 holds with its inverse, {MASS_MIN:e} kg (a link without mass has mass 0)",
+                    sandsim_law::input::number(i.mass.value)
+                ),
+            ));
+        }
         let mut moments = SymmetricEigen::new(tensor).eigenvalues;
         moments
             .as_mut_slice()
@@ -58,6 +73,14 @@ pub(crate) fn check(file: &Path, robot: &urdf_rs::Robot, tree: &Tree) -> Result<
                 format!(
                     "the inertia tensor is not positive definite ({shown}; the smallest must \
                      exceed {CONDITION_MIN:e} of the largest)"
+                ),
+            ));
+        }
+        if small < MOMENT_MIN {
+            return Err(fail(
+                &link.name,
+                format!(
+                    "its smallest principal moment is below the smallest rapier's f32 holds with its inverse ({shown}; at least {MOMENT_MIN:e})"
                 ),
             ));
         }

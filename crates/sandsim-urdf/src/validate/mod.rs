@@ -40,10 +40,9 @@ pub(crate) fn read(file: &Path) -> Result<String, UrdfError> {
 /// assert!(e.to_string().ends_with("joint \"j\": its child link \"b\" does not exist (links: a)"));
 /// ```
 pub fn parse(text: &str, file: &Path) -> Result<urdf_rs::Robot, UrdfError> {
-    if let Some((line, depth)) = xml::too_deep(text) {
+    if let Some(depth) = xml::too_deep(text) {
         return Err(UrdfError::TooDeep {
             file: file.to_path_buf(),
-            line,
             depth,
         });
     }

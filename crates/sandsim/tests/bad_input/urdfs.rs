@@ -169,7 +169,7 @@ fn urdf_nested_50000_deep() {
     );
     let line = refuses("urdf_nested", &deep);
     assert!(
-        line.contains("line 1: elements nested 65 deep, more than the 64 read"),
+        line.contains("elements nested 65 deep, more than the 64 read"),
         "{line}"
     );
 }
@@ -187,7 +187,7 @@ fn urdf_zero_inertia_about_the_joint_axis() {
 
 #[test]
 fn urdf_inertia_not_positive_definite() {
-    // ixx = iyy = izz = 1e-4 with ixy = 1: the base reached 2e18 m before.
+    // ixx = iyy = izz = 1e-4 with ixy = 1: the hexapod's base went 1e11 m in 0.3 s before.
     let leg = LEG
         .replace("izz=\"1e-5\"", "izz=\"1e-4\"")
         .replace("ixy=\"0\"", "ixy=\"1\"");
@@ -321,7 +321,7 @@ fn urdf_larger_than_its_limit() {
     let dir = workdir("urdf_large_src");
     let big = dir.join("big.urdf");
     let file = std::fs::File::create(&big).unwrap();
-    file.set_len(sandsim_law_limit() + 1).unwrap();
+    file.set_len(URDF_BYTES_MAX + 1).unwrap();
     let scene = format!(
         "[[robots]]\nurdf = \"{}\"\nposition = [0.0, 0.0, 0.5]\nfeet = [\"leg\"]\n",
         big.display()
@@ -333,10 +333,9 @@ fn urdf_larger_than_its_limit() {
     );
 }
 
-/// The URDF size limit, 64 MiB (`sandsim_law::input::URDF_BYTES_MAX`).
-fn sandsim_law_limit() -> u64 {
-    64 << 20
-}
+/// The URDF size limit, 64 MiB (as `sandsim_law::input::URDF_BYTES_MAX`;
+/// the message's figure is asserted).
+const URDF_BYTES_MAX: u64 = 64 << 20;
 
 #[test]
 fn urdf_invalid_utf8_says_where() {
@@ -445,4 +444,61 @@ fn urdf_mesh_that_is_a_device() {
         line.contains("mesh file /dev/zero: not a regular file"),
         "{line}"
     );
+}
+
+#[test]
+fn urdf_deep_nest_behind_a_processing_instruction() {
+    // RustyXML ends `<?x ? >` at its `>`; a scan that looked for `?>` read
+    // the whole nest as one instruction and let it reach the parser.
+    let deep = format!("<?x ? ><robot name=\"r\">{}", "<a>".repeat(100_000));
+    let line = refuses("urdf_nested_pi", &deep);
+    assert!(line.contains("elements nested 65 deep"), "{line}");
+}
+
+#[test]
+fn urdf_mass_and_inertia_below_what_f32_holds() {
+    // Positive definite and triangle-true, but 1e-39 is subnormal in f32:
+    // rapier's inverse inertia would be infinite.
+    let tiny = LEG
+        .replace("ixx=\"1e-4\"", "ixx=\"1e-39\"")
+        .replace("iyy=\"1e-4\"", "iyy=\"1e-39\"")
+        .replace("izz=\"1e-5\"", "izz=\"1e-39\"");
+    let line = refuses("urdf_inertia_tiny", &two_links(&tiny, HIP, ""));
+    assert!(
+        line.contains("smallest principal moment is below"),
+        "{line}"
+    );
+    let light = LEG.replace("<mass value=\"0.1\"/>", "<mass value=\"1e-50\"/>");
+    let line = refuses("urdf_mass_tiny", &two_links(&light, HIP, ""));
+    assert!(
+        line.contains("mass 1e-50 kg is below the smallest"),
+        "{line}"
+    );
+}
+
+#[test]
+fn urdf_with_an_empty_root_on_a_fixed_joint_is_not_welded() {
+    // rapier's loader dropped an empty `base_footprint` root and fixed its
+    // child to the world: the robot, released 0.5 m up, never fell.
+    let extra = "<link name=\"base_footprint\"/><joint name=\"foot_print\" type=\"fixed\"><parent link=\"base_footprint\"/><child link=\"base\"/></joint>";
+    let urdf = two_links(LEG, HIP, extra);
+    let dir = workdir("urdf_empty_root_falls");
+    std::fs::write(dir.join("r.urdf"), urdf).unwrap();
+    let scene = format!("[simulation]\nduration = 0.1\n{SCENE}");
+    std::fs::write(dir.join("world.toml"), scene).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .args(["run", "world.toml", "--json", "--out", "out"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let z = summary["robots"][0]["final_position"][2].as_f64().unwrap();
+    // In free fall for 0.1 s from 0.5 m: 0.5 - g t^2 / 2 = 0.451 m (the
+    // leg reaches 7 cm below the base: no sand); welded it stays at 0.5.
+    assert!((z - 0.451).abs() < 0.002, "{z}");
 }
