@@ -70,7 +70,10 @@ pub fn urdf(data: &[u8]) {
         return;
     }
     let scene = format!(
-        "[simulation]\nduration = 0.003\n[[robots]]\nurdf = {:?}\nposition = [0.0, 0.0, 0.3]\nfeet = [{}]\n",
+        // Coarse feet (1 cm facets): a fine sphere's 1e5 facets take
+        // seconds to build under the sanitizer, and the target looks for
+        // panics, not for physics.
+        "[simulation]\nduration = 0.003\n[[robots]]\nurdf = {:?}\nposition = [0.0, 0.0, 0.3]\nfeet = [{}]\nresolution = 0.01\n",
         urdf.to_string_lossy(),
         feet.join(", ")
     );
