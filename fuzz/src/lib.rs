@@ -27,7 +27,8 @@ pub fn scene(data: &[u8]) {
     let steps = 3.0 * scene.simulation.timestep;
     scene.simulation.duration = scene.simulation.duration.min(steps);
     for body in &mut scene.bodies {
-        let size = body.radius.or(body.height).unwrap_or(0.01);
+        let largest = body.size.map(|s| s.0.iter().fold(0.0f64, |a, b| a.max(b.abs())));
+        let size = largest.or(body.radius).or(body.height).unwrap_or(0.01);
         body.tolerance = None;
         body.resolution = Some(body.resolution.unwrap_or(0.0).max(size / 4.0));
     }
