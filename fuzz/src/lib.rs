@@ -27,7 +27,9 @@ pub fn scene(data: &[u8]) {
     let steps = 3.0 * scene.simulation.timestep;
     scene.simulation.duration = scene.simulation.duration.min(steps);
     for body in &mut scene.bodies {
-        let largest = body.size.map(|s| s.0.iter().fold(0.0f64, |a, b| a.max(b.abs())));
+        let largest = body
+            .size
+            .map(|s| s.0.iter().fold(0.0f64, |a, b| a.max(b.abs())));
         let size = largest.or(body.radius).or(body.height).unwrap_or(0.01);
         body.tolerance = None;
         body.resolution = Some(body.resolution.unwrap_or(0.0).max(size / 4.0));
@@ -54,7 +56,7 @@ pub fn urdf(data: &[u8]) {
         .filter(|l| !l.collision.is_empty())
         .map(|l| format!("{:?}", regex_quote(&l.name)))
         .collect();
-    if feet.is_empty() || feet.len() > 16 {
+    if feet.is_empty() || feet.len() > 16 || has_large_primitive(&robot) {
         return;
     }
     let dir = std::env::temp_dir().join(format!("sandsim-fuzz-urdf-{}", std::process::id()));
@@ -110,6 +112,25 @@ pub fn mesh(data: &[u8]) {
             );
         }
     }
+}
+
+/// Whether a collision primitive of `robot` has a size over 0.5 m: at the
+/// target's 1 cm facets a 5 m sphere is six million facets (2.6 GB, 24 s
+/// under the sanitizer), which the law's own limit (20 million) allows.
+fn has_large_primitive(robot: &sandsim_urdf::urdf_rs::Robot) -> bool {
+    use sandsim_urdf::urdf_rs::Geometry;
+    robot
+        .links
+        .iter()
+        .flat_map(|l| &l.collision)
+        .any(|c| match &c.geometry {
+            Geometry::Box { size } => size.0.iter().any(|&x| x > 0.5),
+            Geometry::Cylinder { radius, length } | Geometry::Capsule { radius, length } => {
+                *radius > 0.5 || *length > 0.5
+            }
+            Geometry::Sphere { radius } => *radius > 0.5,
+            Geometry::Mesh { .. } => false,
+        })
 }
 
 /// `name` as a regular expression matching only itself.
