@@ -10,10 +10,9 @@ use sandsim_scene::model::{Body, ShapeKind as Shape, Vec3};
 use sandsim_scene::{Observer, ObserverError, Sim};
 
 /// Per body, the largest rise of its mechanical energy in a step beyond the
-/// step's f32 rounding (J), its energy at the start and at the last step (J).
+/// step's f32 rounding (J), and its energy at the last step (J).
 struct Energy {
     last: Vec<f64>,
-    first: Vec<f64>,
     rise: Vec<f64>,
 }
 
@@ -30,9 +29,8 @@ fn energies(sim: &Sim) -> Vec<f64> {
 
 impl Observer for Energy {
     fn start(&mut self, sim: &mut Sim) -> Result<(), ObserverError> {
-        self.first = energies(sim);
-        self.last = self.first.clone();
-        self.rise = vec![f64::NEG_INFINITY; self.first.len()];
+        self.last = energies(sim);
+        self.rise = vec![f64::NEG_INFINITY; self.last.len()];
         Ok(())
     }
 
@@ -96,7 +94,6 @@ fn shoot(speed: f64, tumbling_box: bool) {
     let mut sim = Sim::build(&scene).unwrap();
     let mut energy = Energy {
         last: vec![],
-        first: vec![],
         rise: vec![],
     };
     let mut recorder = sandsim_scene::Recorder::new(&sim);

@@ -111,8 +111,16 @@ pub fn shown(name: &str) -> String {
     if count <= 64 {
         format!("{name:?}")
     } else {
-        let head: String = name.chars().take(48).collect();
-        format!("{:?} ({count} characters)", head + "...")
+        format!("{:?} ({count} characters)", cut(name))
+    }
+}
+
+/// `name` whole up to 64 characters, else its first 48 and "...".
+fn cut(name: &str) -> String {
+    if name.chars().count() <= 64 {
+        name.to_string()
+    } else {
+        name.chars().take(48).collect::<String>() + "..."
     }
 }
 
@@ -140,13 +148,6 @@ pub fn number(v: f64) -> String {
 /// ```
 pub fn listed<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
     let names: Vec<&str> = names.into_iter().collect();
-    let cut = |n: &str| {
-        if n.chars().count() <= 64 {
-            n.to_string()
-        } else {
-            n.chars().take(48).collect::<String>() + "..."
-        }
-    };
     let mut list = names
         .iter()
         .take(12)
