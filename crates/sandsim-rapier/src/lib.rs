@@ -37,7 +37,9 @@
 //!   exactly for pure drag at any `b v dt / m`, and a face that enters the
 //!   sand mid-step is caught where it enters (`drag`, `tests/fast_impact.rs`).
 //! - **Second order in `dt`** for drops, with [`staggered_velocity`] for
-//!   bodies launched into the sand (`tests/dt_order.rs`).
+//!   bodies launched into the sand (`tests/dt_order.rs`);
+//!   [`GranularForces::start_velocity`] staggers a body that the medium
+//!   holds where it starts by nothing, so that it never moves.
 //! - **Only what is needed is evaluated**, each shortcut giving exactly the
 //!   full result: bodies wholly above the surface even after this step's
 //!   motion are skipped; a body whose state is bit-identical to the last
@@ -74,6 +76,7 @@ mod marker;
 mod predict;
 mod reuse;
 pub mod shapes;
+mod start;
 mod stats;
 mod tracked;
 mod tracking;

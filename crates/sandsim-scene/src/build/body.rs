@@ -6,8 +6,8 @@ use nalgebra::Vector3;
 use rapier3d::prelude::{ColliderBuilder, MassProperties, PhysicsWorld, RigidBodyBuilder, Vector};
 use sandsim_exact::accuracy::resolution_for;
 use sandsim_law::{FacetMesh, Medium, TriMesh};
+use sandsim_rapier::GranularForces;
 use sandsim_rapier::adapter::{collider_offset, vector_from_rapier, vector_to_rapier};
-use sandsim_rapier::{GranularForces, staggered_velocity};
 
 use super::place::Place;
 use crate::check::{CheckedBody, ResolutionChoice, Shape};
@@ -120,12 +120,6 @@ pub(crate) fn insert(
     let origin = body.world_from_body.translation.vector;
     let v_com = body.velocity + body.angular_velocity.cross(&(com - origin));
     let v_com = vector_to_rapier(&v_com);
-    let v_start = if kinematic {
-        v_com
-    } else {
-        staggered_velocity(v_com, world.gravity, &world.integration_parameters)
-    };
-    world.bodies[handle].set_linvel(v_start, true);
     // The granular mesh in the collider's frame.
     let body_from_collider = collider_offset(&world.colliders[collider_handle]);
     sand.track_mesh(
@@ -134,6 +128,17 @@ pub(crate) fn insert(
         mesh.transformed(&body_from_collider.inverse()),
     )
     .map_err(|e| place.whole(e.to_string()))?;
+    // Staggered by half a substep of gravity, unless the medium holds the
+    // body where it starts (then it starts in balance and never moves).
+    let v_start = sand.start_velocity(
+        &world.bodies,
+        &world.colliders,
+        handle,
+        v_com,
+        &world.integration_parameters,
+        world.gravity,
+    );
+    world.bodies[handle].set_linvel(v_start, true);
     let intruder = upright_intruder(&body.shape, &body.world_from_body);
     let exact_final_depth = if kinematic {
         None
