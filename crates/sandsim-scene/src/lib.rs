@@ -37,6 +37,7 @@ pub mod model;
 mod observer;
 mod record;
 mod sim;
+pub mod timestep;
 
 pub use build::body::{body_facets, exact_final_depth};
 pub use check::{
@@ -58,6 +59,7 @@ pub use record::{
 /// The plugin's counters, as [`Sim::stats`] returns them.
 pub use sandsim_rapier::PluginStats;
 pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, ToleranceChoice};
+pub use timestep::{TimeScale, TimeScaleKind, time_scales};
 
 /// Builds `scene` and runs it to its duration with a [`Recorder`] (and any
 /// further `observers`, called after it); returns the recording.

@@ -23,7 +23,10 @@ impl Sim {
     /// for its force tolerance), one rapier body per scene body, each robot
     /// from its URDF with servos and its controller, and a fixed slab for
     /// the bed's floor. Dynamic bodies start with the scene's velocity handed
-    /// to rapier half a substep behind ([`sandsim_rapier::staggered_velocity`]).
+    /// to rapier half a substep behind ([`sandsim_rapier::staggered_velocity`]),
+    /// unless the medium holds them where they start. The step is checked
+    /// against the world's time scales ([`time_scales`](crate::time_scales)):
+    /// refused past a hard limit, noted ([`Sim::notes`]) past a sensible one.
     pub fn build(scene: &Scene) -> Result<Sim, SceneError> {
         let checked = scene.check()?;
         let mut world = PhysicsWorld::new();
@@ -83,7 +86,7 @@ impl Sim {
         for ((c, r), d) in checked.robots.iter().zip(&scene.robots).zip(described) {
             robots.push(robot::insert(r, c, d, scene, &mut world, &mut sand)?);
         }
-        Ok(Sim::new(
+        let mut sim = Sim::new(
             scene,
             checked.medium,
             checked.gravity,
@@ -91,6 +94,9 @@ impl Sim {
             sand,
             bodies,
             robots,
-        ))
+        );
+        // Past a hard limit the step is refused; past a sensible one, noted.
+        sim.step_notes = crate::timestep::check(&sim, scene.simulation.timestep)?;
+        Ok(sim)
     }
 }

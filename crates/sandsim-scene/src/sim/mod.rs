@@ -37,6 +37,8 @@ pub struct Sim {
     dt: f64,
     steps_taken: usize,
     steps_total: usize,
+    /// The time-step check's notes (see [`Sim::notes`]).
+    pub(crate) step_notes: Vec<String>,
 }
 
 impl Sim {
@@ -60,6 +62,7 @@ impl Sim {
             dt: scene.simulation.timestep,
             steps_taken: 0,
             steps_total: scene.simulation.steps(),
+            step_notes: Vec::new(),
         }
     }
 
@@ -131,12 +134,18 @@ impl Sim {
 
     /// What building the world noticed that is not an error, one line each
     /// naming the scene field (e.g. `robots[0]: the servos of knee_lf ...
-    /// settle faster than the 1 ms step can follow ...`): empty for the
-    /// shipped worlds.
+    /// settle faster than the 1 ms step can follow ...`, or
+    /// `simulation.timestep: 10 ms is longer than the 6.53 ms sensible for
+    /// bodies[0] ...`): empty for the shipped worlds.
     pub fn notes(&self) -> Vec<&str> {
-        self.robots
+        self.step_notes
             .iter()
-            .flat_map(|r| r.notes.iter().map(String::as_str))
+            .map(String::as_str)
+            .chain(
+                self.robots
+                    .iter()
+                    .flat_map(|r| r.notes.iter().map(String::as_str)),
+            )
             .collect()
     }
 

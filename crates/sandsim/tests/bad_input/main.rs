@@ -33,6 +33,22 @@ pub fn listing(dir: &Path) -> Vec<PathBuf> {
 /// Runs `sandsim force WORLD --json` on `scene` (plus extra files) and checks the
 /// error contract; returns the stderr line.
 pub fn rejects(name: &str, scene: &str, extra: &[(&str, &[u8])], field: &str) -> String {
+    rejects_by(&["force"], name, scene, extra, field)
+}
+
+/// The same through `sandsim run WORLD --json --out DIR/out` (for what only
+/// a built world finds): nothing written, not even the out folder.
+pub fn rejects_run(name: &str, scene: &str, field: &str) -> String {
+    rejects_by(&["run", "--out", "{dir}/out"], name, scene, &[], field)
+}
+
+fn rejects_by(
+    command: &[&str],
+    name: &str,
+    scene: &str,
+    extra: &[(&str, &[u8])],
+    field: &str,
+) -> String {
     let dir = workdir(name);
     let world = dir.join("world.toml");
     std::fs::write(&world, scene).unwrap();
@@ -41,9 +57,14 @@ pub fn rejects(name: &str, scene: &str, extra: &[(&str, &[u8])], field: &str) ->
     }
     let before = listing(&dir);
     let out = Command::new(env!("CARGO_BIN_EXE_sandsim"))
-        .arg("force")
+        .arg(command[0])
         .arg(&world)
         .arg("--json")
+        .args(
+            command[1..]
+                .iter()
+                .map(|a| a.replace("{dir}", &dir.to_string_lossy())),
+        )
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr).to_string();

@@ -344,3 +344,22 @@ fn gravity_off_the_vertical_says_which_vector() {
     );
     assert!(line.ends_with("got [0, 0, 1e-7]"), "{line}");
 }
+
+#[test]
+fn steps_too_long_for_the_sand_are_refused_by_run() {
+    // Issue 17, item 7: at dt = 1 s this sphere, 5 cm above the sand, hovered
+    // on 0.59 N and `run` exited 0. Its time scale in the sand is
+    // sqrt(m/(K A)) = 26.1 ms (0.07 kg on pi (1.27 cm)^2, K = 2.03e5 N/m^3):
+    // past tau the step is refused, naming the sensible step, tau / 4.
+    let sphere = "[[bodies]]\nname = \"ball\"\nshape = \"sphere\"\nradius = 0.0127\nmass = 0.07\nposition = [0.0, 0.0, 0.0627]\n";
+    for (name, dt) in [("one_second", 1.0), ("thirty_ms", 0.03)] {
+        let scene = format!("[simulation]\ntimestep = {dt}\nduration = 5.0\n{sphere}");
+        let line = rejects_run(name, &scene, "simulation.timestep");
+        assert!(
+            line.contains("this world allows for bodies[0] \"ball\"")
+                && line.contains("sqrt(m/(K A)) = 26.1 ms")
+                && line.ends_with("the largest sensible step is 6.52 ms"),
+            "{line}"
+        );
+    }
+}
