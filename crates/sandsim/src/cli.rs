@@ -10,7 +10,7 @@ use sandsim_scene::model::Ros2;
 use crate::assets::DefaultWorld;
 use crate::failure::Failure;
 use crate::report::print_report;
-use crate::run::{run_world, RunOptions};
+use crate::run::{open_outputs, run_world, RunOptions};
 use crate::{bench, converge, figure, text, validate};
 
 /// Granular ground for robot simulation: the resistive force of Brzinski,
@@ -130,7 +130,9 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
         }) => {
             let scene = sandsim_scene::load(&world)?;
             let out = out.unwrap_or_else(|| PathBuf::from("out/converge").join(stem(&world)));
-            let report = converge::run(&scene, &world.display().to_string(), &ladder, &out)?;
+            let mut files = open_outputs(&out, false)?;
+            let report = converge::run(&scene, &world.display().to_string(), &ladder, &mut files)?;
+            files.commit()?;
             print_report(
                 json.then_some(&report.json),
                 &report.text,
@@ -140,7 +142,9 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             Ok(true)
         }
         Some(Command::Validate { out, json }) => {
-            let report = validate::run(&out)?;
+            let mut files = open_outputs(&out, false)?;
+            let report = validate::run(&mut files)?;
+            files.commit()?;
             print_report(
                 json.then_some(&report.json),
                 &report.text,
@@ -156,7 +160,9 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             python,
             readme,
         }) => {
-            let report = bench::run(&out, &bench::Options { quick, python })?;
+            let mut files = open_outputs(&out, false)?;
+            let report = bench::run(&mut files, &bench::Options { quick, python })?;
+            files.commit()?;
             if let Some(readme) = &readme {
                 bench::update_readme(readme, &report.markdown)?;
             }
@@ -169,11 +175,14 @@ pub fn run(cli: Cli) -> Result<bool, Failure> {
             Ok(true)
         }
         Some(Command::Figure { number, out, json }) => {
+            // The three figures share their folder.
+            let mut files = open_outputs(&out, true)?;
             let report = if number == 3 {
-                figure::impact(&out, &figure::FIGURE3_AIRFLOWS)?
+                figure::impact(&mut files, &figure::FIGURE3_AIRFLOWS)?
             } else {
-                figure::lowering(number, &out)?
+                figure::lowering(number, &mut files)?
             };
+            files.commit()?;
             print_report(
                 json.then_some(&report.json),
                 &report.text,

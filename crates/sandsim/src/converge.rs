@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use sandsim_scene::convergence::{study, Convergence, Figure, Rung};
-use sandsim_scene::Scene;
+use sandsim_scene::{Outputs, Scene};
 
 use crate::failure::Failure;
 use crate::plot::{loglog_plot, Series};
@@ -32,12 +32,12 @@ pub struct ConvergeReport {
 }
 
 /// Runs `scene` (read from `label`) at each step of `ladder_ms` (ms) and
-/// writes the report into `out`.
+/// stages the report in `out` (written at its commit).
 pub fn run(
     scene: &Scene,
     label: &str,
     ladder_ms: &[f64],
-    out: &Path,
+    out: &mut Outputs,
 ) -> Result<ConvergeReport, Failure> {
     if let Some(bad) = ladder_ms.iter().find(|dt| !(dt.is_finite() && **dt > 0.0)) {
         return Err(Failure::Input(format!(
@@ -67,22 +67,15 @@ pub fn run(
     let text = text_table(label, &study, default_step);
     let markdown = markdown_table(label, &study, default_step);
     let json = serde_json::to_value(&study).context("json")?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let mut written = Vec::new();
-    let json_path = out.join("convergence.json");
-    std::fs::write(
-        &json_path,
-        serde_json::to_string_pretty(&json).context("json")? + "\n",
-    )
-    .with_context(|| format!("cannot write {}", json_path.display()))?;
-    written.push(json_path);
-    let md_path = out.join("convergence.md");
-    std::fs::write(&md_path, &markdown)
-        .with_context(|| format!("cannot write {}", md_path.display()))?;
-    written.push(md_path);
-    let plot_path = out.join("convergence.svg");
-    plot(&plot_path, label, &study)?;
-    written.push(plot_path);
+    let mut written = vec![
+        out.stage(
+            "convergence.json",
+            serde_json::to_string_pretty(&json).context("json")? + "\n",
+        )?,
+        out.stage("convergence.md", &markdown)?,
+    ];
+    plot(&out.path_for("convergence.svg")?, label, &study)?;
+    written.push(out.dir().join("convergence.svg"));
     Ok(ConvergeReport {
         study,
         json,

@@ -1,6 +1,6 @@
 //! What went wrong at the command line, and with which exit status.
 
-use sandsim_scene::SceneError;
+use sandsim_scene::{SceneError, WriteError};
 
 /// What went wrong, and with which exit status.
 #[derive(Debug)]
@@ -20,6 +20,12 @@ impl From<SceneError> for Failure {
 impl From<anyhow::Error> for Failure {
     fn from(e: anyhow::Error) -> Self {
         Failure::Runtime(e)
+    }
+}
+
+impl From<WriteError> for Failure {
+    fn from(e: WriteError) -> Self {
+        Failure::Runtime(e.into())
     }
 }
 

@@ -14,14 +14,14 @@
 //! and relative error) and fails (exit 1) if an error exceeds the figure's
 //! tolerance.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use sandsim_law::Medium;
 use serde::Serialize;
 use serde_json::Value;
 
-use sandsim_scene::{Recording, Scene};
+use sandsim_scene::{Outputs, Recording, Scene};
 
 use crate::assets::{built_in, IMPACT_WORLDS, LOWERING_WORLDS};
 use crate::failure::Failure;
@@ -209,8 +209,8 @@ fn lowering_points(result: &Recording, medium: &Medium, scaled: bool) -> Vec<Cur
         .collect()
 }
 
-/// Figure 1 (`number` 1) or 2: the lowering curves.
-pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
+/// Figure 1 (`number` 1) or 2: the lowering curves, staged in `out`.
+pub fn lowering(number: u8, out: &mut Outputs) -> Result<FigureReport, Failure> {
     let worlds: Vec<(f64, &str, &str)> = if number == 1 {
         LOWERING_WORLDS
             .iter()
@@ -229,7 +229,6 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
         .map(|s| Box::new(move || simulate(s)) as Box<dyn FnOnce() -> _ + Send>)
         .collect();
     let results: Vec<Recording> = parallel(jobs)?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut text = format!(
         "Figure {number}: quasi-static lowering of the fifteen intruders{}\n",
         if number == 2 {
@@ -294,7 +293,7 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
     }
     let mut written = Vec::new();
     for (family, series) in &plots {
-        let path = out.join(format!("figure{number}_{family}.svg"));
+        let name = format!("figure{number}_{family}.svg");
         let title = if number == 1 {
             format!("{family}: granular force against depth (points: rapier, lines: closed form)")
         } else {
@@ -305,8 +304,14 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
         } else {
             "granular force / (1 - U/Uc) (N)"
         };
-        xy_plot(&path, &title, "depth of the lowest point (m)", y, series)?;
-        written.push(path);
+        xy_plot(
+            &out.path_for(&name)?,
+            &title,
+            "depth of the lowest point (m)",
+            y,
+            series,
+        )?;
+        written.push(out.dir().join(name));
     }
     let json = serde_json::to_value(LoweringFigure {
         figure: number,
@@ -324,11 +329,9 @@ pub fn lowering(number: u8, out: &Path) -> Result<FigureReport, Failure> {
     })
 }
 
-fn write_json(out: &Path, number: u8, json: &Value) -> Result<PathBuf> {
-    let path = out.join(format!("figure{number}.json"));
-    std::fs::write(&path, serde_json::to_string_pretty(json)? + "\n")
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    Ok(path)
+fn write_json(out: &mut Outputs, number: u8, json: &Value) -> Result<PathBuf> {
+    let text = serde_json::to_string_pretty(json)? + "\n";
+    Ok(out.stage(&format!("figure{number}.json"), text)?)
 }
 
 /// One point of figure 3.
@@ -387,10 +390,9 @@ pub fn impact_points(airflows: &[f64]) -> Result<Vec<ImpactPoint>, Failure> {
     Ok(points)
 }
 
-/// Figure 3: penetration depth against U/Uc.
-pub fn impact(out: &Path, airflows: &[f64]) -> Result<FigureReport, Failure> {
+/// Figure 3: penetration depth against U/Uc, staged in `out`.
+pub fn impact(out: &mut Outputs, airflows: &[f64]) -> Result<FigureReport, Failure> {
     let points = impact_points(airflows)?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let mut text = String::from(
         "Figure 3: final penetration depth against U/Uc (rapier, dt = 1 ms) and the exact solution\n",
     );
@@ -456,15 +458,15 @@ pub fn impact(out: &Path, airflows: &[f64]) -> Result<FigureReport, Failure> {
                 color,
             });
         }
-        let path = out.join(format!("figure3_{shape}.svg"));
+        let name = format!("figure3_{shape}.svg");
         xy_plot(
-            &path,
+            &out.path_for(&name)?,
             &format!("{shape}: final depth against U/Uc (points: rapier, lines: exact)"),
             "U/Uc",
             "final depth of the lowest point (m)",
             &series,
         )?;
-        written.push(path);
+        written.push(out.dir().join(name));
     }
     let json = serde_json::to_value(ImpactFigure {
         figure: 3,

@@ -37,17 +37,29 @@ pub fn sim_failure(file: &Path, e: SimError) -> Failure {
     }
 }
 
+/// Opens the output folder `out` before any work, so that an unusable one
+/// is found first (bad input: status 2). A `shared` folder is one that
+/// other commands write into too ([`Outputs::open_shared`]).
+pub(crate) fn open_outputs(out: &Path, shared: bool) -> Result<Outputs, Failure> {
+    let opened = if shared {
+        Outputs::open_shared(out)
+    } else {
+        Outputs::open(out)
+    };
+    opened.map_err(|e| {
+        Failure::Input(format!(
+            "--out: {}",
+            sandsim_law::input::one_line(&e.to_string())
+        ))
+    })
+}
+
 /// Runs `scene` to its duration, writes its files and prints its summary.
 pub fn run_world(scene: &Scene, options: &RunOptions) -> Result<(), Failure> {
     let mut sim = Sim::build(scene)?;
     // An unusable --out is found before the simulation, not after it (and
     // after the build: bad input writes nothing, not even the folder).
-    let mut outputs = Outputs::open(options.out).map_err(|e| {
-        Failure::Input(format!(
-            "--out: {}",
-            sandsim_law::input::one_line(&e.to_string())
-        ))
-    })?;
+    let mut outputs = open_outputs(options.out, false)?;
     for note in sim.notes() {
         eprintln!("sandsim: note: {}: {note}", scene.file.display());
     }

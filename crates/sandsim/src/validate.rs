@@ -2,9 +2,9 @@
 //! the airflow factor, the mesh convergence order, and Fig. 1-style collapse plots.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use sandsim_exact::analytic::Intruder;
 use sandsim_exact::validation::{
     convergence_order, max_error, paper_intruders, sweep, PaperIntruder, Sample,
@@ -13,7 +13,7 @@ use sandsim_law::{Law, Medium, MediumParams};
 use serde::Serialize;
 
 use crate::plot::{xy_plot, Series};
-use sandsim_scene::DEFAULT_EDGE_FRACTION;
+use sandsim_scene::{Outputs, DEFAULT_EDGE_FRACTION};
 
 /// Largest relative force error allowed at the validation resolution.
 pub const FORCE_TOLERANCE: f64 = 1e-4;
@@ -79,10 +79,9 @@ struct OrderRow {
     order: f64,
 }
 
-/// Runs every check; writes plots and `validate.json` into `out`.
-pub fn run(out: &Path) -> Result<Report> {
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create the output folder {}", out.display()))?;
+/// Runs every check; stages plots and `validate.json` in `out` (written at
+/// its commit).
+pub fn run(out: &mut Outputs) -> Result<Report> {
     let medium = Medium::default();
     let k = medium.pressure_gradient();
     let intruders = paper_intruders();
@@ -199,11 +198,8 @@ pub fn run(out: &Path) -> Result<Report> {
         airflow: airflow_json,
         convergence: order_json,
     })?;
-    let json_path = out.join("validate.json");
-    std::fs::write(&json_path, serde_json::to_string_pretty(&json)?)
-        .with_context(|| format!("cannot write {}", json_path.display()))?;
     let mut written = written;
-    written.push(json_path);
+    written.push(out.stage("validate.json", serde_json::to_string_pretty(&json)?)?);
     writeln!(text)?;
     writeln!(
         text,
@@ -240,7 +236,11 @@ type Scale = Box<dyn Fn(f64) -> f64>;
 
 /// The paper's Fig. 1 collapses: F/R^2 vs z (cylinders), F/tan^2(phi) vs z (cones),
 /// F/R^3 vs z/R (spheres); computed points on the closed-form curves.
-fn plots(out: &Path, samples: &[(PaperIntruder, Vec<Sample>)], k: f64) -> Result<Vec<PathBuf>> {
+fn plots(
+    out: &mut Outputs,
+    samples: &[(PaperIntruder, Vec<Sample>)],
+    k: f64,
+) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let families: [(&str, &str, &str, &str); 3] = [
         (
@@ -297,15 +297,14 @@ fn plots(out: &Path, samples: &[(PaperIntruder, Vec<Sample>)], k: f64) -> Result
                 color,
             });
         }
-        let path = out.join(file);
         xy_plot(
-            &path,
+            &out.path_for(file)?,
             &format!("{family}s: granular force collapse (normal law)"),
             xl,
             yl,
             &series,
         )?;
-        written.push(path);
+        written.push(out.dir().join(file));
     }
     Ok(written)
 }

@@ -52,7 +52,9 @@ fn lowering_worlds_hold_the_validation_intruders() {
 fn figure_2_collapses_every_airflow_onto_the_closed_form() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("figure2");
     let _ = std::fs::remove_dir_all(&out);
-    let report = figure::lowering(2, &out).unwrap();
+    let mut files = sandsim_scene::Outputs::open_shared(&out).unwrap();
+    let report = figure::lowering(2, &mut files).unwrap();
+    files.commit().unwrap();
     eprintln!("{}", report.text);
     assert!(report.passed, "{}", report.text);
     let curves = report.json["curves"].as_array().unwrap();
@@ -78,7 +80,9 @@ fn figure_2_collapses_every_airflow_onto_the_closed_form() {
 fn figure_3_drops_stop_at_the_exact_depth_at_the_ends_of_the_airflow_range() {
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join("figure3");
     let _ = std::fs::remove_dir_all(&out);
-    let report = figure::impact(&out, &[-1.0, 0.95]).unwrap();
+    let mut files = sandsim_scene::Outputs::open_shared(&out).unwrap();
+    let report = figure::impact(&mut files, &[-1.0, 0.95]).unwrap();
+    files.commit().unwrap();
     eprintln!("{}", report.text);
     assert!(report.passed, "{}", report.text);
     let points = report.json["points"].as_array().unwrap();

@@ -1,5 +1,6 @@
-//! `sandsim run`'s outputs are all or nothing: an unusable `--out` is
-//! refused before the simulation, a run that cannot write its files leaves
+//! `sandsim run`'s outputs are all or nothing (and every other command's
+//! `--out` is checked before its work): an unusable `--out` is refused
+//! before the simulation, a run that cannot write its files leaves
 //! the earlier run's complete files as they were, a rerun leaves only its
 //! own files (by the manifest) and no one else's, and a name of any length
 //! makes a usable file name.
@@ -175,4 +176,40 @@ fn a_name_of_any_length_makes_a_usable_file_name() {
     );
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
     assert!(summary.contains(&long), "the summary keeps the whole name");
+}
+
+#[test]
+fn every_command_checks_its_out_before_its_work() {
+    let dir = workdir("commands");
+    let world = spheres(&dir, &["ball"]);
+    std::fs::write(dir.join("taken"), "a file").unwrap();
+    let out = dir.join("taken/out");
+    let world = world.to_string_lossy().into_owned();
+    let commands: [&[&str]; 5] = [
+        &["converge", &world, "--ladder", "1,0.5"],
+        &["validate"],
+        &["figure", "1"],
+        &["figure", "3"],
+        &["bench", "--quick"],
+    ];
+    for command in commands {
+        let started = std::time::Instant::now();
+        let output = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+            .args(command)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{command:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{command:?}: {stderr}");
+        assert!(
+            stderr.contains("--out: cannot create"),
+            "{command:?}: {stderr}"
+        );
+        // Refused before the work: nothing was computed or printed.
+        assert!(output.stdout.is_empty(), "{command:?}");
+        eprintln!("{command:?}: refused in {:?}", started.elapsed());
+    }
+    assert_eq!(listing(&dir), ["taken", "world.toml"]);
 }

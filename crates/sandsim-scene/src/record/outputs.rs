@@ -34,7 +34,8 @@ const MANIFEST_HEADER: &str = "# the files of the sandsim run that wrote this fo
 /// An output folder being written: files are staged with
 /// [`Outputs::stage`] (or [`Outputs::path_for`] for writers that take a
 /// path) and appear only at [`Outputs::commit`]. Dropped without a commit,
-/// it removes what it staged and leaves the folder as it was.
+/// it removes what it staged and leaves the folder as it was (removing it
+/// again if `open` created it).
 ///
 /// ```
 /// let out = std::env::temp_dir().join(format!("sandsim_outputs_doc_{}", std::process::id()));
@@ -53,6 +54,12 @@ pub struct Outputs {
     /// Final names of the staged files, in staging order.
     names: Vec<String>,
     committed: bool,
+    /// Whether the commit writes a manifest and removes the files of the
+    /// previous one that this run did not write (not in a shared folder).
+    owned: bool,
+    /// The folders `open` created, innermost first: removed again (if
+    /// empty) when it is dropped without a commit.
+    created: Vec<PathBuf>,
 }
 
 impl Outputs {
@@ -62,11 +69,31 @@ impl Outputs {
     /// # Errors
     /// [`WriteError`] naming `dir` when it cannot be created or written.
     pub fn open(dir: &Path) -> Result<Outputs, WriteError> {
+        Outputs::open_with(dir, true)
+    }
+
+    /// A folder that several commands write into (the three figures'
+    /// `out/figures`, say): as [`Outputs::open`], but the commit only renames
+    /// the staged files into place; it writes no manifest and removes no
+    /// other file.
+    ///
+    /// # Errors
+    /// [`WriteError`] naming `dir` when it cannot be created or written.
+    pub fn open_shared(dir: &Path) -> Result<Outputs, WriteError> {
+        Outputs::open_with(dir, false)
+    }
+
+    fn open_with(dir: &Path, owned: bool) -> Result<Outputs, WriteError> {
         let fail = |what, reason| WriteError {
             what,
             path: dir.to_path_buf(),
             reason,
         };
+        let created: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+            .map(Path::to_path_buf)
+            .collect();
         std::fs::create_dir_all(dir).map_err(|reason| fail("create", reason))?;
         let probe = dir.join(format!(".sandsim-probe-{}", std::process::id()));
         std::fs::write(&probe, b"").map_err(|reason| fail("write in", reason))?;
@@ -76,6 +103,8 @@ impl Outputs {
             dir: dir.to_path_buf(),
             names: Vec::new(),
             committed: false,
+            owned,
+            created,
         })
     }
 
@@ -121,12 +150,24 @@ impl Outputs {
     }
 
     /// Renames every staged file into place, writes the manifest and removes
-    /// the files the previous manifest listed that this run did not write.
-    /// Returns the files' final paths.
+    /// the files the previous manifest listed that this run did not write
+    /// (in a shared folder, only the renames). Returns the files' final paths.
     ///
     /// # Errors
     /// [`WriteError`] when a rename or the manifest fails.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, WriteError> {
+        if !self.owned {
+            for name in &self.names {
+                let path = self.dir.join(name);
+                std::fs::rename(self.temporary(name), &path).map_err(|reason| WriteError {
+                    what: "write",
+                    path,
+                    reason,
+                })?;
+            }
+            self.committed = true;
+            return Ok(self.names.iter().map(|n| self.dir.join(n)).collect());
+        }
         let previous = self.previous_files();
         let mut manifest = String::from(MANIFEST_HEADER) + "\n";
         for name in &self.names {
@@ -212,6 +253,12 @@ impl Drop for Outputs {
                 let _ = std::fs::remove_file(self.temporary(name));
             }
             let _ = std::fs::remove_file(self.temporary(MANIFEST));
+            // Nothing written: not even the folders.
+            for folder in &self.created {
+                if std::fs::remove_dir(folder).is_err() {
+                    break;
+                }
+            }
         }
     }
 }
@@ -291,6 +338,36 @@ mod tests {
         assert!(outside.join("keep.txt").exists());
         std::fs::remove_dir_all(&dir).unwrap();
         std::fs::remove_dir_all(&outside).unwrap();
+    }
+
+    #[test]
+    fn a_shared_folder_keeps_every_commands_files() {
+        let dir = folder("shared");
+        let mut first = Outputs::open_shared(&dir).unwrap();
+        first.stage("figure1.json", "1").unwrap();
+        first.commit().unwrap();
+        let mut second = Outputs::open_shared(&dir).unwrap();
+        second.stage("figure2.json", "2").unwrap();
+        assert!(!dir.join("figure2.json").exists(), "not before the commit");
+        second.commit().unwrap();
+        // No manifest, and the first command's file kept.
+        assert_eq!(listing(&dir), ["figure1.json", "figure2.json"]);
+        {
+            let mut failed = Outputs::open_shared(&dir).unwrap();
+            failed.stage("figure1.json", "again").unwrap();
+        }
+        // A failed command in a folder it created leaves no folder.
+        {
+            let mut failed = Outputs::open_shared(&dir.join("a/b")).unwrap();
+            failed.stage("figure3.json", "3").unwrap();
+        }
+        assert!(!dir.join("a").exists());
+        assert_eq!(
+            std::fs::read_to_string(dir.join("figure1.json")).unwrap(),
+            "1"
+        );
+        assert_eq!(listing(&dir), ["figure1.json", "figure2.json"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

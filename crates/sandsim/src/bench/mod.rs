@@ -27,6 +27,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context, Result};
+use sandsim_scene::Outputs;
 use serde_json::Value;
 
 use crate::failure::Failure;
@@ -82,14 +83,14 @@ pub(super) fn order_text(order: Option<f64>) -> String {
     order.map_or("exact (rounding only)".into(), |o| format!("{o:.2}"))
 }
 
-/// Runs every section, writes bench.json, the plots and the Markdown to `out`.
-pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+/// Runs every section; stages bench.json, the plots and the Markdown in
+/// `out` (written at its commit).
+pub fn run(out: &mut Outputs, options: &Options) -> Result<Report, Failure> {
     let quick = options.quick;
     let (rows, orders, quadrature) = force_section(quick)?;
     let (drops, drop_orders) = dynamics_section(quick)?;
     let effects = effects_section(quick)?;
-    let kernel = kernel_section(quick, options.python.as_deref(), out)?;
+    let kernel = kernel_section(quick, options.python.as_deref(), out.dir())?;
 
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -210,15 +211,14 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
             .collect();
         (label.clone(), points)
     }));
-    let pareto = out.join("pareto.svg");
     loglog_plot(
-        &pareto,
+        &out.path_for("pareto.svg")?,
         "Force error against cost (facets)",
         "time per evaluation (us)",
         "largest relative force error",
         &series,
     )?;
-    written.push(pareto);
+    written.push(out.dir().join("pareto.svg"));
     let series = marked_lines(drop_orders.iter().map(|(label, _)| {
         let points = drops
             .iter()
@@ -229,15 +229,14 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
             .collect();
         (label.clone(), points)
     }));
-    let dyn_plot = out.join("dynamics.svg");
     loglog_plot(
-        &dyn_plot,
+        &out.path_for("dynamics.svg")?,
         "Final-depth error against cost (time steps 4 ms to 0.25 ms)",
         "wall time per simulated second (s)",
         "worst final-depth error",
         &series,
     )?;
-    written.push(dyn_plot);
+    written.push(out.dir().join("dynamics.svg"));
 
     let order_json = |orders: &[(String, Option<f64>)]| {
         orders
@@ -280,18 +279,13 @@ pub fn run(out: &Path, options: &Options) -> Result<Report, Failure> {
         kernel: kernel.json,
     })
     .context("json")?;
-    let json_path = out.join("bench.json");
-    std::fs::write(
-        &json_path,
+    written.push(out.stage(
+        "bench.json",
         serde_json::to_string_pretty(&json).context("json")?,
-    )
-    .with_context(|| format!("cannot write {}", json_path.display()))?;
-    written.push(json_path);
+    )?);
     md += "\n![force error against time per evaluation](bench/pareto.svg)\n\
            ![final-depth error against wall time](bench/dynamics.svg)\n";
-    let md_path = out.join("accuracy_and_cost.md");
-    std::fs::write(&md_path, &md).with_context(|| format!("cannot write {}", md_path.display()))?;
-    written.push(md_path);
+    written.push(out.stage("accuracy_and_cost.md", &md)?);
     Ok(Report {
         json,
         text,
