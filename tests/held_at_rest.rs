@@ -21,10 +21,10 @@ fn scene(dt: f64, substeps: u32) -> sandsim_scene::Scene {
 
 #[test]
 fn a_body_the_medium_holds_never_moves_at_any_accepted_step() {
-    // From 0.1 ms to just under the refusal limit of the sphere, the body
-    // with the shorter time scale (sqrt(m/(K A)) = 26.1 ms: the check refuses
-    // longer steps).
-    for dt in [1e-4, 1e-3, 5e-3, 1e-2, 2e-2, 2.6e-2] {
+    // From 0.1 ms to just under the refusal limit of the cylinder, whose
+    // time scale on its side is the shorter: sqrt(m/(K 2 R H)) = 19.7 ms
+    // (the check refuses longer steps).
+    for dt in [1e-4, 1e-3, 5e-3, 1e-2, 1.9e-2] {
         for substeps in [1, 4] {
             let mut sim = Sim::build(&scene(dt, substeps)).unwrap_or_else(|e| panic!("{e}"));
             let start: Vec<_> = (0..2).map(|i| sim.body_reading(i).position).collect();

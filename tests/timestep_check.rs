@@ -57,7 +57,7 @@ fn the_shipped_worlds_at_their_own_step_are_not_noted() {
 
 #[test]
 fn the_time_scales_are_those_of_the_law() {
-    // The sphere: its facets' downward-facing area is pi R^2 less the
+    // The sphere: its facets' projected area is pi R^2 less the
     // tessellation's deficit (under 1e-3 at the default 1/50 of the radius).
     let sim = Sim::build(&sphere(1e-3, 0.2, 0.0)).unwrap();
     let scales = time_scales(&sim);
@@ -81,8 +81,10 @@ fn the_time_scales_are_those_of_the_law() {
         "{speed}"
     );
     assert!((coefficient / (2.0 * 1480.0 * a) - 1.0).abs() < 1e-12);
-    // The hexapod: 5 kg over six C-legs of 8.0e-3 m^2 each facing down
-    // (the STL's triangles summed apart from the law: 0.0080000003 m^2).
+    // The hexapod: 5 kg over six C-legs, each projecting 8.6e-3 m^2 along
+    // its x axis, the largest of its axes and the vertical (the STL's
+    // triangles summed apart from the law: 8.5999998e-3 m^2 along x,
+    // 3.0e-3 along y, 8.0e-3 along z).
     let sim = Sim::build(&robot_scene("hexapod", 1e-3, 0.1)).unwrap();
     let scales = time_scales(&sim);
     let TimeScaleKind::Stiffness {
@@ -94,10 +96,10 @@ fn the_time_scales_are_those_of_the_law() {
     else {
         panic!("{scales:?}")
     };
-    // The legs' poses are rapier's f32: their areas to 1e-6.
-    assert!((area / (6.0 * 0.0080000003) - 1.0).abs() < 1e-6, "{area}");
+    // Along a collider's own axis the area is exact to rounding.
+    assert!((area / (6.0 * 0.0085999998) - 1.0).abs() < 1e-6, "{area}");
     assert!((mass - 5.0).abs() < 1e-6, "{mass}");
-    assert!((scales[0].seconds * 1e3 - 22.64).abs() < 0.01, "{scales:?}");
+    assert!((scales[0].seconds * 1e3 - 21.83).abs() < 0.01, "{scales:?}");
     // Its tripod's stance and swing, half a second each.
     assert_eq!(scales[1].kind, TimeScaleKind::Gait { phase: "stance" });
     assert_eq!(scales[1].seconds, 0.5);
@@ -130,7 +132,7 @@ fn the_robots_of_the_issue_are_refused() {
         let line = refusal(&robot_scene("hexapod", dt, 10.0 * dt));
         assert!(
             line.contains("for robots[0] \"hexapod\": the sand's stiffness")
-                && line.contains("22.6 ms this world allows")
+                && line.contains("21.8 ms this world allows")
                 && line.ends_with("the largest sensible step is 5 ms"),
             "{line}"
         );
@@ -153,5 +155,24 @@ fn a_fast_entry_is_noted_not_refused() {
         noted[0].contains("the inertial drag as it reaches the sand, m/(b v) = 0.467 ms")
             && noted[0].ends_with("the largest sensible step for this world is 0.467 ms"),
         "{noted:?}"
+    );
+}
+
+#[test]
+fn the_refusal_names_the_tightest_limit() {
+    // A tripod turning its legs three times a second: 0.15 s of stance, so
+    // a limit of 15 ms, tighter than the sand's (its tau, ~22 ms).
+    let mut scene = robot_scene("hexapod", 0.018, 0.18);
+    let sandsim_urdf::gait::Gait::Tripod { period, .. } = &mut scene.robots[0].controller.gait
+    else {
+        panic!("the hexapod walks a tripod")
+    };
+    *period = 0.3;
+    let line = refusal(&scene);
+    assert!(
+        line.contains(
+            "15 ms this world allows for robots[0] \"hexapod\": its gait's stance, 150 ms"
+        ),
+        "{line}"
     );
 }

@@ -18,7 +18,6 @@ struct Case {
     /// The body's collider (its lowest point `lowest` above its origin).
     collider: fn() -> ColliderBuilder,
     lowest: f32,
-    mass: f64,
     /// Entry speed, m/s.
     v0: f64,
     drag: f64,
@@ -51,7 +50,6 @@ fn cases() -> Vec<Case> {
             what: "flat cylinder (0.2 kg) released at the surface, no drag: tau = sqrt(m/(K A))",
             collider: cylinder,
             lowest: HALF_HEIGHT,
-            mass: MASS as f64,
             v0: 0.0,
             drag: 0.0,
             tau: (MASS as f64 / (k * area)).sqrt(),
@@ -65,7 +63,6 @@ fn cases() -> Vec<Case> {
                 "sphere (0.07 kg) entering at 1.98 m/s (a 20 cm fall), C = 2: tau = sqrt(m/(K A))",
             collider: ball,
             lowest: RADIUS,
-            mass: 0.07,
             v0: v20,
             drag: 2.0,
             tau: (0.07 / (k * area)).sqrt(),
@@ -75,7 +72,6 @@ fn cases() -> Vec<Case> {
             what: "sphere (0.07 kg) entering at 100 m/s, C = 2: tau = m/(b v), b = C rho pi R^2",
             collider: ball,
             lowest: RADIUS,
-            mass: 0.07,
             v0: 100.0,
             drag: 2.0,
             tau: 0.07 / (c_rho * area * 100.0),
@@ -132,7 +128,6 @@ fn within_half_a_percent_at_the_sensible_steps() {
     // The sensible steps of sandsim_scene::timestep: a quarter of the
     // stiffness's tau (the first two cases), one tau of the drag (the third).
     for (case, sensible) in cases().iter().zip([0.25, 0.25, 1.0]) {
-        assert!(case.mass > 0.0);
         for substeps in [1, 4] {
             for fraction in [0.1, 0.5, 1.0] {
                 let dt = fraction * sensible * case.tau;

@@ -6,10 +6,13 @@
 //!
 //! - **The medium's stiffness** on a dynamic body or a robot:
 //!   `tau = sqrt(m / (K A))`, with `K = alpha mu rho g (1 - U/Uc)` and `A`
-//!   the downward-facing area of its tracked facets where it starts (their
-//!   horizontal projection, `sum max(0, -n_z) dA`), so that `K A` is the
-//!   stiffness `dF/dz` of the law on the body wholly buried; for a robot `m`
-//!   is its whole mass and `A` that of all its feet. A step longer than
+//!   the largest projected area of its tracked facets among the vertical
+//!   where it starts and its colliders' own three axes (a projection along
+//!   `d` is `sum max(0, n . d) dA`), so that `K A` estimates the largest
+//!   stiffness `dF/dz` the law gives the body wholly buried, in its start
+//!   pose or turned onto a side (an estimate: a body may turn a larger
+//!   projection down, at most half its area); for a robot `m` is its whole
+//!   mass and `A` that of all its feet. A step longer than
 //!   `tau` is refused: on the reference drops the final depth is off by up
 //!   to 2.4 % at `tau`, 29 % at `1.5 tau` and 66 % at `2 tau`, the stability
 //!   limit of an explicit step for that stiffness (`omega dt = 2`), past
@@ -17,8 +20,8 @@
 //! - **The inertial drag** on a dynamic body at the speed it reaches the
 //!   surface with (falling freely): `tau = m / (C rho A v)`. The drag is
 //!   integrated exactly over a step at any `b v dt / m`, so a longer step is
-//!   inaccurate, not unstable: a note only. (`A` is the downward-facing
-//!   area again, which bounds `b / (C rho)` from above for any descent.)
+//!   inaccurate, not unstable: a note only. (`A` is the same area, which
+//!   bounds `b / (C rho)` from above for a descent along its direction.)
 //! - **The gait**: the shortest phase of a robot's controller (stance or
 //!   swing of a tripod, half a trot stride, a burrow's push or return).
 //!   Fewer than ten steps to a phase cannot follow it: refused.
@@ -47,7 +50,7 @@ pub const STIFFNESS_LIMIT: f64 = 1.0;
 /// (docs/numerics.md).
 pub const STIFFNESS_SENSIBLE: f64 = 0.25;
 /// Largest sensible step, in `tau` of the inertial drag at entry: a sphere
-/// entering at 10 or 100 m/s ends within 0.4 % of its exact depth at one.
+/// entering at 100 m/s ends within 0.3 % of its exact depth at one.
 pub const DRAG_SENSIBLE: f64 = 1.0;
 /// Fewest steps to a gait's shortest phase: fewer are refused.
 pub const PHASE_STEPS_MIN: f64 = 10.0;
@@ -63,8 +66,8 @@ pub enum TimeScaleKind {
     Stiffness {
         /// Mass, kg (a robot's whole mass).
         mass: f64,
-        /// Downward-facing area of the tracked facets, m^2 (a robot's: of
-        /// all its feet).
+        /// Largest projected area of the tracked facets (see the module
+        /// doc), m^2 (a robot's: of all its feet).
         area: f64,
         /// Whether it is a robot's (its feet's area under its whole mass).
         robot: bool,
@@ -137,7 +140,7 @@ impl TimeScale {
                 robot,
                 stiffness,
             } => format!(
-                "the sand's stiffness under it, sqrt(m/(K A)) = {} ({} kg on {:.3e} m^2 of {}downward-facing area, K A = {:.3e} N/m)",
+                "the sand's stiffness under it, sqrt(m/(K A)) = {} ({} kg on {:.3e} m^2 of {}projected area, K A = {:.3e} N/m)",
                 ms(self.seconds),
                 fig(*mass),
                 area,
@@ -159,7 +162,11 @@ impl TimeScale {
                 format!("its gait's {phase}, {}", ms(self.seconds))
             }
         };
-        format!("{} {:?}: {what}", self.field, self.name)
+        format!(
+            "{} {}: {what}",
+            self.field,
+            sandsim_law::input::shown(&self.name)
+        )
     }
 }
 
@@ -190,7 +197,7 @@ pub fn time_scales(sim: &Sim) -> Vec<TimeScale> {
         };
         let field = format!("bodies[{i}]");
         let mass = rb.mass() as f64;
-        let area = downward_area(sand, &world.colliders, rb.colliders());
+        let area = projected_area(sand, &world.colliders, rb.colliders());
         if k > 0.0 {
             scales.extend(TimeScale::stiffness(
                 field.clone(),
@@ -225,7 +232,7 @@ pub fn time_scales(sim: &Sim) -> Vec<TimeScale> {
             .feet()
             .iter()
             .filter_map(|f| world.bodies.get(f.body))
-            .map(|rb| downward_area(sand, &world.colliders, rb.colliders()))
+            .map(|rb| projected_area(sand, &world.colliders, rb.colliders()))
             .sum();
         if k > 0.0 {
             let of = (r.mass(), area, true);
@@ -256,9 +263,11 @@ pub(crate) fn check(sim: &Sim, dt: f64) -> Result<Vec<String>, SceneError> {
         .fold(f64::INFINITY, f64::min);
     if let Some(worst) = scales
         .iter()
-        .filter(|s| s.limit.is_some_and(|limit| dt > limit))
-        .min_by(|a, b| a.seconds.total_cmp(&b.seconds))
+        .filter_map(|s| Some((s, s.limit.filter(|&limit| dt > limit)?)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(s, _)| s)
     {
+        // The tightest limit the step breaks: the one to name.
         let limit = worst.limit.unwrap_or(f64::INFINITY);
         let why = match worst.kind {
             TimeScaleKind::Gait { .. } => {
@@ -293,9 +302,10 @@ pub(crate) fn check(sim: &Sim, dt: f64) -> Result<Vec<String>, SceneError> {
         .collect())
 }
 
-/// The downward-facing area (m^2) of the tracked facets of `colliders` where
-/// they are: `sum max(0, -n_z) dA`, world frame.
-fn downward_area(
+/// The largest projected area (m^2) of the tracked facets of each of
+/// `colliders`, among the vertical where they are and their own axes,
+/// summed over the colliders.
+fn projected_area(
     sand: &GranularForces,
     colliders: &rapier3d::prelude::ColliderSet,
     handles: &[rapier3d::prelude::ColliderHandle],
@@ -305,13 +315,18 @@ fn downward_area(
         .filter_map(|&h| Some((colliders.get(h)?, sand.facets(h)?)))
         .map(|(c, facets)| {
             let rotation = isometry_from_rapier(c.position()).rotation;
-            downward(facets, &(rotation.inverse() * -Vector3::z()))
+            let down = rotation.inverse() * -Vector3::z();
+            [down, Vector3::x(), Vector3::y(), Vector3::z()]
+                .iter()
+                .map(|d| projection(facets, d))
+                .fold(0.0, f64::max)
         })
         .sum()
 }
 
-/// `sum max(0, n . down) dA` of `facets` for `down` in their frame.
-fn downward(facets: &FacetMesh, down: &Vector3<f64>) -> f64 {
+/// `sum max(0, n . d) dA` of `facets` for `d` in their frame: their area
+/// projected along `d` (of a closed mesh, the same along `-d`).
+fn projection(facets: &FacetMesh, down: &Vector3<f64>) -> f64 {
     (0..facets.len())
         .map(|f| {
             let [a, b, c] = facets.facet(f);

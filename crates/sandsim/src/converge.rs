@@ -62,7 +62,13 @@ pub fn run(
             );
         }
     })
-    .map_err(|e| sim_failure(&scene.file, e))?;
+    .map_err(|e| match e {
+        // The step is the ladder's, not the scene file's.
+        sandsim_scene::SimError::Scene(e) if e.field == "simulation.timestep" => {
+            Failure::Input(format!("{}: --ladder: {}", scene.file.display(), e.message))
+        }
+        e => sim_failure(&scene.file, e),
+    })?;
     let default_step = study.rung_at(scene.simulation.timestep);
     let text = text_table(label, &study, default_step);
     let markdown = markdown_table(label, &study, default_step);

@@ -87,7 +87,8 @@ fn a_ladder_it_cannot_use_is_refused_with_status_2() {
             "1,-0.5",
             "--ladder: every time step must be a positive number of ms, got -0.5",
         ),
-        ("1,1e-9", "worlds/drop.toml: simulation.timestep"),
+        // The ladder's step, named as the ladder's.
+        ("1,1e-9", "worlds/drop.toml: --ladder: must be between"),
     ] {
         let run = sandsim(&[
             "converge",

@@ -213,3 +213,26 @@ fn every_command_checks_its_out_before_its_work() {
     }
     assert_eq!(listing(&dir), ["taken", "world.toml"]);
 }
+
+#[test]
+fn a_command_refused_after_opening_its_out_leaves_no_folder() {
+    // The ladder's 1 s step is refused by the time-step check (the 0.05 kg
+    // sphere's time scale in the sand is ~22 ms), after `--out` was opened.
+    let dir = workdir("refused_ladder");
+    let world = spheres(&dir, &["ball"]);
+    let output = Command::new(env!("CARGO_BIN_EXE_sandsim"))
+        .arg("converge")
+        .arg(&world)
+        .args(["--ladder", "1000,500", "--out"])
+        .arg(dir.join("new/out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("--ladder: 1000 ms is longer than"),
+        "{stderr}"
+    );
+    assert_eq!(listing(&dir), ["world.toml"]);
+}

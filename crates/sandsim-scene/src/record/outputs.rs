@@ -58,7 +58,8 @@ pub struct Outputs {
     /// previous one that this run did not write (not in a shared folder).
     owned: bool,
     /// The folders `open` created, innermost first: removed again (if
-    /// empty) when it is dropped without a commit.
+    /// empty) when it is dropped without a commit (not in a shared folder,
+    /// which another command may be writing into).
     created: Vec<PathBuf>,
 }
 
@@ -89,12 +90,23 @@ impl Outputs {
             path: dir.to_path_buf(),
             reason,
         };
-        let created: Vec<PathBuf> = dir
-            .ancestors()
-            .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
-            .map(Path::to_path_buf)
-            .collect();
-        std::fs::create_dir_all(dir).map_err(|reason| fail("create", reason))?;
+        // Each folder of the path made in turn, so that only those made
+        // here are recorded (`a/../b` passes through `a` without making `b`).
+        let mut created = Vec::new();
+        let mut prefix = PathBuf::new();
+        for part in dir.components() {
+            prefix.push(part);
+            match std::fs::create_dir(&prefix) {
+                Ok(()) => created.push(prefix.clone()),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
+                Err(e) if prefix.is_dir() => drop(e),
+                Err(reason) => return Err(fail("create", reason)),
+            }
+        }
+        if !owned {
+            created.clear();
+        }
+        created.reverse();
         let probe = dir.join(format!(".sandsim-probe-{}", std::process::id()));
         std::fs::write(&probe, b"").map_err(|reason| fail("write in", reason))?;
         let _ = std::fs::remove_file(&probe);
@@ -356,17 +368,32 @@ mod tests {
             let mut failed = Outputs::open_shared(&dir).unwrap();
             failed.stage("figure1.json", "again").unwrap();
         }
-        // A failed command in a folder it created leaves no folder.
+        // A failed command leaves a shared folder it created: another may
+        // be writing into it.
         {
             let mut failed = Outputs::open_shared(&dir.join("a/b")).unwrap();
             failed.stage("figure3.json", "3").unwrap();
         }
-        assert!(!dir.join("a").exists());
+        assert!(dir.join("a/b").is_dir());
         assert_eq!(
             std::fs::read_to_string(dir.join("figure1.json")).unwrap(),
             "1"
         );
-        assert_eq!(listing(&dir), ["figure1.json", "figure2.json"]);
+        assert_eq!(listing(&dir), ["a", "figure1.json", "figure2.json"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_failed_run_removes_only_the_folders_it_made() {
+        let dir = folder("made");
+        std::fs::create_dir_all(dir.join("empty")).unwrap();
+        {
+            // Through `new/..`: `new` and `sub` are made here, `empty` is not.
+            let mut failed = Outputs::open(&dir.join("new/../empty/sub")).unwrap();
+            failed.stage("a.csv", "1").unwrap();
+        }
+        assert_eq!(listing(&dir), ["empty"]);
+        assert!(listing(&dir.join("empty")).is_empty());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -135,7 +135,7 @@ impl Sim {
     /// What building the world noticed that is not an error, one line each
     /// naming the scene field (e.g. `robots[0]: the servos of knee_lf ...
     /// settle faster than the 1 ms step can follow ...`, or
-    /// `simulation.timestep: 10 ms is longer than the 6.53 ms sensible for
+    /// `simulation.timestep: 10 ms is longer than the 6.52 ms sensible for
     /// bodies[0] ...`): empty for the shipped worlds.
     pub fn notes(&self) -> Vec<&str> {
         self.step_notes

@@ -26,11 +26,7 @@ pub(super) struct KernelFigures {
     pub(super) text: String,
 }
 
-pub(super) fn kernel_section(
-    quick: bool,
-    python: Option<&Path>,
-    out: &Path,
-) -> Result<KernelFigures> {
+pub(super) fn kernel_section(quick: bool, python: Option<&Path>) -> Result<KernelFigures> {
     let budget = Duration::from_millis(if quick { 20 } else { 1000 });
     let medium = Medium::default();
     let body = sphere(10_000)?;
@@ -96,7 +92,7 @@ pub(super) fn kernel_section(
             },
         });
     }
-    let numpy = numpy_reference(&medium, &body, &half, python, out, quick);
+    let numpy = numpy_reference(&medium, &body, &half, python, quick);
     let numpy_json = match &numpy {
         Ok(np) => {
             let ours = evaluate(&medium, &body, &half).wrench;
@@ -204,14 +200,37 @@ pub(super) struct NumpyResult {
     pub(super) version: String,
 }
 
+/// A scratch folder under the system's temporary folder, removed with
+/// everything in it when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new() -> Result<Scratch> {
+        let dir = std::env::temp_dir().join(format!("sandsim-bench-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+        Ok(Scratch(dir))
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 pub(super) fn numpy_reference(
     medium: &Medium,
     body: &FacetMesh,
     state: &BodyState,
     python: Option<&Path>,
-    out: &Path,
     quick: bool,
 ) -> Result<NumpyResult> {
+    // The script's files in a folder of their own, removed when done (not
+    // in --out, whose files are only the bench's outputs).
+    let scratch = Scratch::new()?;
+    let out = scratch.0.as_path();
     let script = out.join("numpy_law.py");
     std::fs::write(&script, NUMPY_SCRIPT)
         .with_context(|| format!("cannot write {}", script.display()))?;
@@ -244,9 +263,6 @@ pub(super) fn numpy_reference(
         .arg(&case_path)
         .output()
         .with_context(|| format!("cannot start {}", python.display()))?;
-    let _ = std::fs::remove_file(&mesh_path);
-    let _ = std::fs::remove_file(&case_path);
-    let _ = std::fs::remove_file(&script);
     if !output.status.success() {
         let err = String::from_utf8_lossy(&output.stderr);
         return Err(anyhow!(

@@ -90,7 +90,7 @@ pub fn run(out: &mut Outputs, options: &Options) -> Result<Report, Failure> {
     let (rows, orders, quadrature) = force_section(quick)?;
     let (drops, drop_orders) = dynamics_section(quick)?;
     let effects = effects_section(quick)?;
-    let kernel = kernel_section(quick, options.python.as_deref(), out.dir())?;
+    let kernel = kernel_section(quick, options.python.as_deref())?;
 
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
