@@ -1,0 +1,288 @@
+//! Simulations: a scene's world built and stepped (the GIL released), its
+//! bodies and robots read and commanded, and the run's summary so far.
+
+use std::sync::{Mutex, MutexGuard};
+
+use nalgebra::{Isometry3, Vector3};
+use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
+use sandsim_scene::{Observer, Recorder};
+use sandsim_urdf::actuators::Command;
+
+use crate::scene::{value_error, Scene};
+
+type V3 = [f64; 3];
+
+fn v3(v: &Vector3<f64>) -> V3 {
+    [v.x, v.y, v.z]
+}
+
+/// A pose as (position (m), quaternion (x, y, z, w)).
+fn pose(p: &Isometry3<f64>) -> (V3, [f64; 4]) {
+    let q = p.rotation.quaternion();
+    (v3(&p.translation.vector), [q.i, q.j, q.k, q.w])
+}
+
+/// The simulation and the recording of its run so far.
+struct State {
+    sim: sandsim_scene::Sim,
+    recorder: Recorder,
+}
+
+/// A scene's simulation (see `sandsim.Sim`).
+#[pyclass(module = "sandsim._sandsim", name = "Sim")]
+pub struct Sim {
+    state: Mutex<State>,
+}
+
+impl Sim {
+    fn state(&self) -> MutexGuard<'_, State> {
+        // A panic while stepping would poison the lock; the state is then
+        // still the last step's, which is what the caller sees.
+        self.state.lock().unwrap_or_else(|p| p.into_inner())
+    }
+}
+
+/// `i` if it is below `n`, else Python's `IndexError` naming `what`.
+fn index(i: usize, n: usize, what: &str) -> PyResult<usize> {
+    if i < n {
+        Ok(i)
+    } else {
+        Err(PyIndexError::new_err(format!(
+            "{what} {i} out of range (there are {n})"
+        )))
+    }
+}
+
+#[pymethods]
+impl Sim {
+    /// Builds the world of `scene` (meshes, robots, the plugin).
+    #[new]
+    fn new(scene: &Scene) -> PyResult<Self> {
+        let mut sim = sandsim_scene::Sim::build(&scene.inner).map_err(value_error)?;
+        let mut recorder = Recorder::new(&sim);
+        recorder
+            .start(&mut sim)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        Ok(Sim {
+            state: Mutex::new(State { sim, recorder }),
+        })
+    }
+
+    /// Takes `n` steps, without the GIL. A body or robot reaching a
+    /// non-finite state raises `RuntimeError` (the steps before it stand).
+    #[pyo3(signature = (n = 1))]
+    fn step(&self, py: Python<'_>, n: usize) -> PyResult<()> {
+        py.detach(|| {
+            let mut guard = self.state();
+            let State { sim, recorder } = &mut *guard;
+            for _ in 0..n {
+                recorder.before_step(sim).map_err(|e| e.to_string())?;
+                sim.step().map_err(|e| e.to_string())?;
+                recorder.after_step(sim).map_err(|e| e.to_string())?;
+            }
+            Ok::<(), String>(())
+        })
+        .map_err(PyRuntimeError::new_err)
+    }
+
+    /// Simulated time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.state().sim.time()
+    }
+
+    /// The time step, s.
+    #[getter]
+    fn timestep(&self) -> f64 {
+        self.state().sim.timestep()
+    }
+
+    /// Steps taken so far.
+    #[getter]
+    fn steps_taken(&self) -> usize {
+        self.state().sim.steps_taken()
+    }
+
+    /// The steps of the scene's duration.
+    #[getter]
+    fn steps_total(&self) -> usize {
+        self.state().sim.steps_total()
+    }
+
+    /// What the build noticed that is not an error, one line each.
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.state()
+            .sim
+            .notes()
+            .iter()
+            .map(|n| n.to_string())
+            .collect()
+    }
+
+    /// The bodies' names, in scene order.
+    #[getter]
+    fn body_names(&self) -> Vec<String> {
+        let s = self.state();
+        s.sim.bodies().iter().map(|b| b.name.clone()).collect()
+    }
+
+    /// The robots' names, in scene order.
+    #[getter]
+    fn robot_names(&self) -> Vec<String> {
+        let s = self.state();
+        s.sim
+            .robots()
+            .iter()
+            .map(|r| r.name().to_string())
+            .collect()
+    }
+
+    /// Body `i`: position of its origin (m), velocity of its origin (m/s),
+    /// angular velocity (rad/s), depth of its lowest point (m), granular
+    /// force (N) and torque about its centre of mass (N m) of the last step.
+    #[allow(clippy::type_complexity)]
+    fn body_reading(&self, i: usize) -> PyResult<(V3, V3, V3, f64, V3, V3)> {
+        let s = self.state();
+        let i = index(i, s.sim.bodies().len(), "body")?;
+        let r = s.sim.body_reading(i);
+        Ok((
+            v3(&r.position),
+            v3(&r.velocity),
+            v3(&r.angular_velocity),
+            r.depth,
+            v3(&r.force),
+            v3(&r.torque),
+        ))
+    }
+
+    /// Body `i`'s pose: position (m) and orientation (x, y, z, w).
+    fn body_pose(&self, i: usize) -> PyResult<(V3, [f64; 4])> {
+        let s = self.state();
+        let i = index(i, s.sim.bodies().len(), "body")?;
+        let handle = s.sim.bodies()[i].handle;
+        let body = &s.sim.world().bodies[handle];
+        Ok(pose(&isometry_from_rapier(body.position())))
+    }
+
+    /// Robot `r`'s actuated joints, in URDF order.
+    fn joint_names(&self, r: usize) -> PyResult<Vec<String>> {
+        let s = self.state();
+        let r = index(r, s.sim.robots().len(), "robot")?;
+        Ok(s.sim.robots()[r]
+            .joint_names()
+            .map(str::to_string)
+            .collect())
+    }
+
+    /// Robot `r`'s joint positions (rad or m, turning joints unwrapped) and
+    /// velocities (rad/s or m/s), in the joint order.
+    fn joint_states(&self, r: usize) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        let s = self.state();
+        let r = index(r, s.sim.robots().len(), "robot")?;
+        let states = s.sim.joint_states(r);
+        Ok((
+            states.iter().map(|j| j.position).collect(),
+            states.iter().map(|j| j.velocity).collect(),
+        ))
+    }
+
+    /// Commands robot `r`'s joints from the next step on, instead of its
+    /// controller: `mode` is `"position"` (rad or m, with `velocity` as the
+    /// feed-forward rate), `"velocity"` (rad/s or m/s) or `"effort"` (N m or
+    /// N); `values` has one entry per joint, in the joint order. Non-finite
+    /// values raise `ValueError` and change nothing.
+    #[pyo3(signature = (r, mode, values, velocity = None))]
+    fn command_joints(
+        &self,
+        r: usize,
+        mode: &str,
+        values: Vec<f64>,
+        velocity: Option<Vec<f64>>,
+    ) -> PyResult<()> {
+        let mut s = self.state();
+        let r = index(r, s.sim.robots().len(), "robot")?;
+        let n = s.sim.robots()[r].joint_names().count();
+        let rates = velocity.unwrap_or_else(|| vec![0.0; n]);
+        if values.len() != n || rates.len() != n {
+            return Err(PyValueError::new_err(format!(
+                "robot {r} has {n} actuated joints: got {} values and {} velocities",
+                values.len(),
+                rates.len()
+            )));
+        }
+        let commands: Vec<Command> = match mode {
+            "position" => values
+                .iter()
+                .zip(&rates)
+                .map(|(&position, &velocity)| Command::Position { position, velocity })
+                .collect(),
+            "velocity" => values.iter().map(|&v| Command::Velocity(v)).collect(),
+            "effort" => values.iter().map(|&e| Command::Effort(e)).collect(),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "mode must be \"position\", \"velocity\" or \"effort\", got {other:?}"
+                )))
+            }
+        };
+        if let Some(j) = commands.iter().position(|c| !c.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "joint {j} of robot {r}: the command must be finite, got {:?}",
+                commands[j]
+            )));
+        }
+        let robot = &mut s.sim.robots_mut()[r];
+        for (j, c) in commands.into_iter().enumerate() {
+            robot.override_joint(j, c);
+        }
+        Ok(())
+    }
+
+    /// Robot `r`'s base (root link): pose (m; x, y, z, w), velocity of its
+    /// origin (m/s) and angular velocity (rad/s).
+    #[allow(clippy::type_complexity)]
+    fn base_state(&self, r: usize) -> PyResult<((V3, [f64; 4]), V3, V3)> {
+        let s = self.state();
+        let r = index(r, s.sim.robots().len(), "robot")?;
+        let body = &s.sim.world().bodies[s.sim.robots()[r].root()];
+        let p = isometry_from_rapier(body.position());
+        let w = vector_from_rapier(body.angvel());
+        let com = vector_from_rapier(body.mass_properties().world_com);
+        let v = vector_from_rapier(body.linvel()) + w.cross(&(p.translation.vector - com));
+        Ok((pose(&p), v3(&v), v3(&w)))
+    }
+
+    /// Robot `r`'s feet (link names), in order.
+    fn foot_names(&self, r: usize) -> PyResult<Vec<String>> {
+        let s = self.state();
+        let r = index(r, s.sim.robots().len(), "robot")?;
+        Ok(s.sim.robots()[r]
+            .feet()
+            .iter()
+            .map(|f| f.link.clone())
+            .collect())
+    }
+
+    /// Foot `k` of robot `r`: the granular force (N) and torque about the
+    /// link origin (N m) of the last step, and the depth of its lowest
+    /// point (m, negative above the sand).
+    fn foot_reading(&self, r: usize, k: usize) -> PyResult<(V3, V3, f64)> {
+        let s = self.state();
+        let r = index(r, s.sim.robots().len(), "robot")?;
+        let k = index(k, s.sim.robots()[r].feet().len(), "foot")?;
+        let w = s.sim.foot_wrench(r, k);
+        Ok((v3(&w.force), v3(&w.torque), s.sim.foot_depth(r, k)))
+    }
+
+    /// The summary of the steps taken so far, as `sandsim run --json`
+    /// prints it after the same steps (a JSON text).
+    fn summary_json(&self, py: Python<'_>) -> PyResult<String> {
+        py.detach(|| {
+            let s = self.state();
+            serde_json::to_string(&s.recorder.recording(&s.sim).summary())
+        })
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))
+    }
+}

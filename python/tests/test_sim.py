@@ -1,0 +1,212 @@
+"""The Python package runs sandsim's worlds as the command line does: the
+same summary to the bit, readings in SI units as NumPy arrays, bad input as
+ValueError with the command line's one line, the GIL released while
+stepping."""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import sandsim
+
+REPO = pathlib.Path(__file__).resolve().parents[2]
+WORLDS = REPO / "worlds"
+
+
+def sandsim_binary() -> pathlib.Path:
+    """The command line program to compare with: $SANDSIM_BIN, or the one
+    cargo built last."""
+    if "SANDSIM_BIN" in os.environ:
+        return pathlib.Path(os.environ["SANDSIM_BIN"])
+    built = [REPO / "target" / p / "sandsim" for p in ("release", "debug")]
+    built = [b for b in built if b.exists()]
+    if not built:
+        pytest.skip("no sandsim binary built (cargo build), and SANDSIM_BIN unset")
+    return max(built, key=lambda b: b.stat().st_mtime)
+
+
+def world_copy(tmp_path, name, duration):
+    """worlds/<name>.toml with its duration changed, beside the original (so
+    that its robot's URDF is found the same way)."""
+    text = (WORLDS / f"{name}.toml").read_text()
+    lines = [
+        f"duration = {duration}" if line.startswith("duration = ") else line
+        for line in text.splitlines()
+    ]
+    path = WORLDS / f".{name}-{os.getpid()}-{tmp_path.name}.toml"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def cli_summary(world, out):
+    run = subprocess.run(
+        [str(sandsim_binary()), "run", str(world), "--json", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    return json.loads(run.stdout)
+
+
+def test_import():
+    assert isinstance(sandsim.__version__, str) and sandsim.__version__
+
+
+@pytest.mark.parametrize("name, duration", [("hexapod", 1.0), ("drop", 0.6)])
+def test_a_python_run_gives_the_command_lines_summary_to_the_bit(tmp_path, name, duration):
+    world = world_copy(tmp_path, name, duration)
+    try:
+        expected = cli_summary(world, tmp_path / "out")
+        sim = sandsim.Sim(sandsim.load(world))
+        assert sim.notes == []
+        # In pieces, as a controller loop would step it.
+        steps = sim.steps_total
+        sim.step(steps // 3)
+        sim.step(steps - steps // 3)
+        assert sim.steps_taken == steps
+        assert math.isclose(sim.time, duration, rel_tol=1e-12)
+        # Equal after a JSON round trip: every float to the bit.
+        assert sim.summary() == expected
+    finally:
+        world.unlink()
+
+
+def test_readings_are_si_arrays():
+    sim = sandsim.Sim(sandsim.load(WORLDS / "drop.toml"))
+    sphere = sim.bodies[0]
+    assert sphere.name == "sphere"
+    position, quaternion = sphere.pose()
+    assert position.shape == (3,) and quaternion.shape == (4,)
+    # Released at rest with its lowest point 20 cm above the sand.
+    assert position[2] == pytest.approx(0.2127, abs=1e-7)
+    assert np.linalg.norm(quaternion) == pytest.approx(1.0)
+    assert sphere.depth() == pytest.approx(-0.2, abs=1e-7)
+    sim.step(600)
+    # At rest in the sand, 4.76 cm deep (the exact solution: 47.58 mm).
+    v, w = sphere.twist()
+    assert np.linalg.norm(v) < 1e-6 and np.linalg.norm(w) < 1e-6
+    assert sphere.depth() == pytest.approx(sim.summary()["bodies"][0]["final_depth"])
+    assert sphere.depth() == pytest.approx(0.04758, rel=1e-3)
+    # Held: the sand carries its weight, 0.07 kg x 9.81 m/s^2.
+    force, _ = sphere.wrench()
+    assert force[2] == pytest.approx(0.07 * 9.81, rel=1e-6)
+
+
+def test_a_robot_stands_on_the_sand_and_takes_commands(tmp_path):
+    # The hexapod with its joints held from the start, 2 s to settle.
+    text = (WORLDS / "hexapod.toml").read_text()
+    text = text[: text.index("[robots.controller]")] + '[robots.controller]\ntype = "hold"\n'
+    world = WORLDS / f".hexapod-hold-{os.getpid()}-{tmp_path.name}.toml"
+    world.write_text(text)
+    try:
+        sim = sandsim.Sim(sandsim.load(world))
+    finally:
+        world.unlink()
+    robot = sim.robots[0]
+    assert robot.joint_names == ["hip_lf", "hip_lm", "hip_lh", "hip_rf", "hip_rm", "hip_rh"]
+    assert len(robot.foot_names) == 6
+    sim.step(2000)
+    wrenches = robot.foot_wrenches()
+    assert wrenches.shape == (6, 6)
+    # Settled, the feet carry the robot's 5 kg within 1 % (as the Rust
+    # standing test asserts of the same world).
+    assert wrenches[:, 2].sum() == pytest.approx(5.0 * 9.81, rel=0.01)
+    assert (robot.foot_depths() > 0).all()
+    position, quaternion = robot.base_pose()
+    assert 0.1 < position[2] < 0.16 and np.linalg.norm(quaternion) == pytest.approx(1.0)
+    # Commanded to hold where they are, the hips stay within a milliradian.
+    held = robot.joint_positions()
+    robot.command("position", held)
+    sim.step(500)
+    assert np.abs(robot.joint_positions() - held).max() < 1e-3
+    assert np.abs(robot.joint_velocities()).max() < 1e-2
+
+
+def test_a_non_finite_command_raises_and_changes_nothing():
+    sim = sandsim.Sim(sandsim.load(WORLDS / "hexapod.toml"))
+    robot = sim.robots[0]
+    sim.step(10)
+    before = robot.joint_positions()
+    with pytest.raises(ValueError, match="must be finite"):
+        robot.command("effort", [0.0, 0.0, float("nan"), 0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="6 actuated joints"):
+        robot.command("effort", [0.0])
+    with pytest.raises(ValueError, match="mode must be"):
+        robot.command("torque", [0.0] * 6)
+    assert sim.steps_taken == 10
+    np.testing.assert_array_equal(robot.joint_positions(), before)
+
+
+def cli_error(world):
+    run = subprocess.run(
+        [str(sandsim_binary()), "run", str(world), "--out", str(world.parent / "out")],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 2, run.stderr
+    line = run.stderr.strip()
+    assert line.startswith("sandsim: ") and "\n" not in line
+    return line[len("sandsim: "):]
+
+
+@pytest.mark.parametrize(
+    "case, text",
+    [
+        ("malformed", '[[bodies]\nname = "ball"\n'),
+        ("unknown_field", '[[bodies]]\nname = "ball"\nshape = "sphere"\nradius = 0.02\nradiuss = 0.03\n'),
+        ("negative_radius", '[[bodies]]\nname = "ball"\nshape = "sphere"\nradius = -0.02\n'),
+        ("fluidised", '[medium]\nairflow = 1.0\n[[bodies]]\nname = "ball"\nshape = "sphere"\nradius = 0.02\n'),
+        # Found only once the world is built: the step against the sand.
+        (
+            "step_too_long",
+            '[simulation]\ntimestep = 1.0\nduration = 5.0\n[[bodies]]\nname = "ball"\nshape = "sphere"\n'
+            "radius = 0.0127\nmass = 0.07\nposition = [0.0, 0.0, 0.0627]\n",
+        ),
+    ],
+)
+def test_bad_input_raises_value_error_with_the_command_lines_line(tmp_path, case, text):
+    world = tmp_path / f"{case}.toml"
+    world.write_text(text)
+    expected = cli_error(world)
+    with pytest.raises(ValueError) as raised:
+        sandsim.Sim(sandsim.load(world))
+    assert str(raised.value) == expected
+
+
+def test_a_missing_file_and_a_refused_edit():
+    with pytest.raises(ValueError, match="nope.toml"):
+        sandsim.load("nope.toml")
+    scene = sandsim.load(WORLDS / "drop.toml")
+    with pytest.raises(ValueError, match="simulation.timestep"):
+        scene.timestep = -1.0
+    assert scene.timestep == 0.001  # the refused edit is undone
+    scene.duration = 0.1
+    assert sandsim.Sim(scene).steps_total == 100
+
+
+def test_stepping_releases_the_gil():
+    sim = sandsim.Sim(sandsim.load(WORLDS / "hexapod.toml"))
+    counted = [0]
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            counted[0] += 1
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    try:
+        start = counted[0]
+        sim.step(1500)
+        during = counted[0] - start
+    finally:
+        done.set()
+        thread.join()
+    # With the GIL held for the whole call the other thread could not count.
+    assert during > 1000, during
