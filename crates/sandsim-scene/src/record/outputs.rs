@@ -169,15 +169,7 @@ impl Outputs {
     /// [`WriteError`] when a rename or the manifest fails.
     pub fn commit(mut self) -> Result<Vec<PathBuf>, WriteError> {
         if !self.owned {
-            for name in &self.names {
-                let path = self.dir.join(name);
-                std::fs::rename(self.temporary(name), &path).map_err(|reason| WriteError {
-                    what: "write",
-                    path,
-                    reason,
-                })?;
-            }
-            self.committed = true;
+            self.rename_all()?;
             return Ok(self.names.iter().map(|n| self.dir.join(n)).collect());
         }
         let previous = self.previous_files();
@@ -193,6 +185,16 @@ impl Outputs {
             reason,
         })?;
         self.names.push(MANIFEST.to_string());
+        self.rename_all()?;
+        for old in previous.iter().filter(|old| !self.names.contains(old)) {
+            let _ = std::fs::remove_file(self.dir.join(old));
+        }
+        self.names.pop();
+        Ok(self.names.iter().map(|n| self.dir.join(n)).collect())
+    }
+
+    /// Renames every staged file into place; then the outputs are committed.
+    fn rename_all(&mut self) -> Result<(), WriteError> {
         for name in &self.names {
             let path = self.dir.join(name);
             std::fs::rename(self.temporary(name), &path).map_err(|reason| WriteError {
@@ -202,11 +204,7 @@ impl Outputs {
             })?;
         }
         self.committed = true;
-        for old in previous.iter().filter(|old| !self.names.contains(old)) {
-            let _ = std::fs::remove_file(self.dir.join(old));
-        }
-        self.names.pop();
-        Ok(self.names.iter().map(|n| self.dir.join(n)).collect())
+        Ok(())
     }
 
     fn temporary(&self, name: &str) -> PathBuf {
