@@ -9,6 +9,7 @@ use crate::predict::Before;
 use crate::reuse::ReuseKey;
 
 /// A tracked collider.
+#[derive(Clone)]
 pub(crate) struct Tracked {
     pub(crate) collider: ColliderHandle,
     pub(crate) body: RigidBodyHandle,
@@ -25,6 +26,7 @@ pub(crate) struct Tracked {
 }
 
 /// Tracked colliders of one body (indices into `tracked`).
+#[derive(Clone)]
 pub(crate) struct Group {
     pub(crate) body: RigidBodyHandle,
     pub(crate) members: Vec<usize>,
@@ -55,6 +57,7 @@ pub(crate) struct Group {
 }
 
 /// What a multibody did over the last step, for the next prediction.
+#[derive(Clone)]
 pub(crate) struct JointMemory {
     pub(crate) multibody: MultibodyIndex,
     /// Its generalised velocity at the last `apply`.

@@ -15,6 +15,10 @@ use crate::stats::PluginStats;
 use crate::tracked::{Group, Tracked};
 
 /// Granular forces for a set of tracked colliders (see the crate doc).
+/// A clone carries everything the next `apply` depends on (the meshes, what
+/// the last step gave each body, the counters): stepped alike, a clone and
+/// its original give the same wrenches to the bit.
+#[derive(Clone)]
 pub struct GranularForces {
     pub(crate) medium: Medium,
     /// The medium without inertial drag, and the drag alone, when drag is on:
@@ -43,7 +47,7 @@ pub struct GranularForces {
 }
 
 /// Buffers reused by every step (no allocation per step once warm).
-#[derive(Default)]
+#[derive(Clone, Default)]
 pub(crate) struct Scratch {
     pub(crate) shares: Vec<Share>,
     pub(crate) extra: Vec<Share>,

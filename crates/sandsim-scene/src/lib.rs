@@ -58,7 +58,7 @@ pub use record::{
 };
 /// The plugin's counters, as [`Sim::stats`] returns them.
 pub use sandsim_rapier::PluginStats;
-pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, ToleranceChoice};
+pub use sim::{BodyReading, Sim, SimBody, SimFoot, SimRobot, Snapshot, ToleranceChoice};
 pub use timestep::{TimeScale, TimeScaleKind, time_scales};
 
 /// Builds `scene` and runs it to its duration with a [`Recorder`] (and any

@@ -26,6 +26,7 @@ pub const REST_SPEED: f64 = 1e-6;
 /// and plots (every step for shorter runs); the figures use every step.
 pub const MAX_SAMPLES: usize = 20_000;
 
+#[derive(Clone)]
 struct BodyTrack {
     run: BodyRun,
     reach: f64,
@@ -34,6 +35,7 @@ struct BodyTrack {
     last_depth: f64,
 }
 
+#[derive(Clone)]
 struct RobotTrack {
     run: RobotRun,
     /// Whether the controller has started (distance and work count from then).
@@ -62,6 +64,7 @@ struct RobotTrack {
 /// }
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
+#[derive(Clone)]
 pub struct Recorder {
     bodies: Vec<BodyTrack>,
     robots: Vec<RobotTrack>,
@@ -212,28 +215,7 @@ impl Recorder {
     /// The run so far (every figure from every step; the samples thinned to
     /// at most [`MAX_SAMPLES`]), leaving the recorder as it is.
     pub fn recording(&self, sim: &Sim) -> Recording {
-        Recorder {
-            bodies: self
-                .bodies
-                .iter()
-                .map(|t| BodyTrack {
-                    run: t.run.clone(),
-                    ..*t
-                })
-                .collect(),
-            robots: self
-                .robots
-                .iter()
-                .map(|t| RobotTrack {
-                    run: t.run.clone(),
-                    started: t.started,
-                    force_sums: t.force_sums.clone(),
-                    summed: t.summed,
-                })
-                .collect(),
-            stride: self.stride,
-        }
-        .finish(sim)
+        self.clone().finish(sim)
     }
 
     /// The run, taking the recorder's samples (no copy).

@@ -3,6 +3,7 @@
 
 mod body;
 mod robot;
+mod snapshot;
 
 use std::path::{Path, PathBuf};
 
@@ -15,6 +16,7 @@ use sandsim_urdf::actuators::JointState;
 
 pub use body::{BodyReading, SimBody, ToleranceChoice};
 pub use robot::{SimFoot, SimRobot};
+pub use snapshot::Snapshot;
 
 use crate::error::SimError;
 use crate::exact::lowest_point;

@@ -21,6 +21,7 @@ pub struct SimFoot {
 }
 
 /// A robot in the simulation.
+#[derive(Clone)]
 pub struct SimRobot {
     pub(crate) name: String,
     pub(crate) mass: f64,
