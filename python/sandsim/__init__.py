@@ -26,10 +26,11 @@ import numpy as np
 
 from . import _sandsim
 
-__all__ = ["Body", "Robot", "Scene", "Sim", "load", "parse", "__version__"]
+__all__ = ["Body", "Robot", "Scene", "Sim", "Snapshot", "load", "parse", "__version__"]
 __version__: str = _sandsim.__version__
 
 Scene = _sandsim.Scene
+Snapshot = _sandsim.Snapshot
 PathLike = Union[str, "os.PathLike[str]"]
 
 
@@ -186,6 +187,17 @@ class Sim:
     def notes(self) -> List[str]:
         """What the build noticed that is not an error, one line each."""
         return list(self._inner.notes)
+
+    def state(self) -> Snapshot:
+        """The whole state now (world, plugin, servos, controllers, the
+        recording so far), for :meth:`set_state`: an episode's reset without
+        building the world again."""
+        return self._inner.state()
+
+    def set_state(self, snapshot: Snapshot) -> None:
+        """Goes back to ``snapshot`` (of this simulation): the steps after it
+        repeat to the bit. ``ValueError`` for a snapshot of another world."""
+        self._inner.set_state(snapshot)
 
     def summary(self) -> Dict[str, Any]:
         """The figures of ``sandsim run --json`` for the steps taken so far

@@ -2,7 +2,7 @@
 values; the package `sandsim` wraps them in NumPy arrays. SI units."""
 
 from os import PathLike
-from typing import List, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 __version__: str
 
@@ -18,12 +18,32 @@ class Scene:
     """The simulated duration of a run, s."""
     @property
     def body_names(self) -> List[str]: ...
+    @property
+    def medium(self) -> Dict[str, Any]:
+        """alpha, friction, density (kg/m^3), surface (m), airflow (U/Uc),
+        drag (C), effects and law by name."""
+    def set_medium(
+        self,
+        *,
+        alpha: Optional[float] = None,
+        friction: Optional[float] = None,
+        density: Optional[float] = None,
+        airflow: Optional[float] = None,
+        drag: Optional[float] = None,
+        effects: Optional[Sequence[str]] = None,
+    ) -> None: ...
 
 def load(path: Union[str, PathLike[str]]) -> Scene: ...
 def parse(text: str, path: Union[str, PathLike[str]]) -> Scene: ...
 
+class Snapshot:
+    @property
+    def steps_taken(self) -> int: ...
+
 class Sim:
     def __init__(self, scene: Scene) -> None: ...
+    def state(self) -> Snapshot: ...
+    def set_state(self, snapshot: Snapshot) -> None: ...
     def step(self, n: int = 1) -> None: ...
     @property
     def time(self) -> float: ...

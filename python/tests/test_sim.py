@@ -210,3 +210,59 @@ def test_stepping_releases_the_gil():
         thread.join()
     # With the GIL held for the whole call the other thread could not count.
     assert during > 1000, during
+
+
+def test_the_medium_changes_between_episodes():
+    scene = sandsim.load(WORLDS / "drop.toml")
+    scene.set_medium(alpha=70.0)
+    medium = scene.medium
+    assert medium["alpha"] == 70.0 and medium["friction"] == 0.40
+    assert medium["effects"] == ["quasi_static", "inertial_drag"]
+    sim = sandsim.Sim(scene)
+    sim.step(sim.steps_total)
+    sphere = sim.summary()["bodies"][0]
+    # Twice the resistance: shallower than the 47.58 mm at alpha = 35, and at
+    # the exact depth of the new medium (1e-3: the 1 ms step and the R/50
+    # mesh, as the Rust drop tests bound it at 1 ms).
+    assert sphere["final_depth"] < 0.047
+    assert sphere["final_depth"] == pytest.approx(sphere["exact_final_depth"], rel=1e-3)
+    # Refused changes name the field and leave the scene as it was.
+    with pytest.raises(ValueError, match="medium.airflow"):
+        scene.set_medium(airflow=1.0)
+    with pytest.raises(ValueError, match=r"medium.effects\[1\]: unknown effect \"magic\""):
+        scene.set_medium(effects=["quasi_static", "magic"])
+    assert scene.medium == medium
+
+
+def trace(sim, steps):
+    """The robot's base pose, joints and foot wrenches after each step."""
+    robot = sim.robots[0]
+    rows = []
+    for _ in range(steps):
+        sim.step()
+        position, quaternion = robot.base_pose()
+        rows.append(
+            np.concatenate(
+                [position, quaternion, robot.joint_positions(), robot.joint_velocities(),
+                 robot.foot_wrenches().ravel()]
+            )
+        )
+    return np.array(rows)
+
+
+def test_set_state_repeats_the_next_thousand_steps_to_the_bit():
+    sim = sandsim.Sim(sandsim.load(WORLDS / "hexapod.toml"))
+    sim.step(700)  # walking: the gait starts at 0.5 s
+    snapshot = sim.state()
+    assert snapshot.steps_taken == 700
+    first = trace(sim, 1000)
+    summary = sim.summary()
+    sim.set_state(snapshot)
+    assert sim.steps_taken == 700
+    again = trace(sim, 1000)
+    # To the bit: the same float64 values, not merely close ones.
+    assert first.tobytes() == again.tobytes()
+    assert sim.summary() == summary
+    other = sandsim.Sim(sandsim.load(WORLDS / "drop.toml"))
+    with pytest.raises(ValueError, match="another world"):
+        sim.set_state(other.state())

@@ -23,6 +23,7 @@ fn _sandsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scene::parse, m)?)?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<sim::Sim>()?;
+    m.add_class::<sim::Snapshot>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

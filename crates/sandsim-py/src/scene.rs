@@ -5,6 +5,8 @@ use std::path::PathBuf;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use sandsim_law::Effect;
 use sandsim_scene::SceneError;
 
 /// A scene error as Python's `ValueError`, with its one line.
@@ -77,6 +79,73 @@ impl Scene {
     #[setter]
     fn set_duration(&mut self, seconds: f64) -> PyResult<()> {
         self.edit(|s| s.simulation.duration = seconds)
+    }
+
+    /// The medium (`[medium]`): alpha, friction (mu), density (kg/m^3),
+    /// surface (m), airflow (U/Uc), drag (C), effects and law by name.
+    #[getter]
+    fn medium<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let m = &self.inner.medium;
+        let d = PyDict::new(py);
+        d.set_item("alpha", m.alpha)?;
+        d.set_item("friction", m.friction)?;
+        d.set_item("density", m.density)?;
+        d.set_item("surface", m.surface)?;
+        d.set_item("airflow", m.airflow)?;
+        d.set_item("drag", m.drag)?;
+        let effects: Vec<&str> = m.effects.iter().map(|e| e.name()).collect();
+        d.set_item("effects", effects)?;
+        d.set_item("law", m.law.name())?;
+        Ok(d)
+    }
+
+    /// Changes the medium's parameters that are given (the rest stay), as
+    /// a scene file's `[medium]` is checked: a refused change raises
+    /// `ValueError` naming the field and leaves the scene as it was. Build a
+    /// new `Sim` from the scene for it to act.
+    #[pyo3(signature = (*, alpha=None, friction=None, density=None, airflow=None, drag=None, effects=None))]
+    fn set_medium(
+        &mut self,
+        alpha: Option<f64>,
+        friction: Option<f64>,
+        density: Option<f64>,
+        airflow: Option<f64>,
+        drag: Option<f64>,
+        effects: Option<Vec<String>>,
+    ) -> PyResult<()> {
+        let effects = effects
+            .map(|names| {
+                names
+                    .iter()
+                    .enumerate()
+                    .map(|(i, n)| {
+                        Effect::from_name(n).ok_or_else(|| {
+                            let known: Vec<String> = Effect::ALL
+                                .iter()
+                                .map(|e| format!("{:?}", e.name()))
+                                .collect();
+                            PyValueError::new_err(format!(
+                                "{}: medium.effects[{i}]: unknown effect {}, expected one of {}",
+                                self.inner.file.display(),
+                                sandsim_law::input::shown(n),
+                                known.join(", ")
+                            ))
+                        })
+                    })
+                    .collect::<PyResult<Vec<Effect>>>()
+            })
+            .transpose()?;
+        self.edit(|s| {
+            let m = &mut s.medium;
+            m.alpha = alpha.unwrap_or(m.alpha);
+            m.friction = friction.unwrap_or(m.friction);
+            m.density = density.unwrap_or(m.density);
+            m.airflow = airflow.unwrap_or(m.airflow);
+            m.drag = drag.unwrap_or(m.drag);
+            if let Some(effects) = effects {
+                m.effects = effects;
+            }
+        })
     }
 
     /// The names of the scene's bodies, in scene order.

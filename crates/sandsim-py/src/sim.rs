@@ -30,6 +30,24 @@ struct State {
     recorder: Recorder,
 }
 
+/// A simulation's whole state at one step, with its recording so far (see
+/// `sandsim.Sim.state`).
+#[pyclass(module = "sandsim._sandsim", name = "Snapshot", frozen)]
+pub struct Snapshot {
+    sim: Mutex<sandsim_scene::Snapshot>,
+    recorder: Recorder,
+    steps_taken: usize,
+}
+
+#[pymethods]
+impl Snapshot {
+    /// The step it was taken at.
+    #[getter]
+    fn steps_taken(&self) -> usize {
+        self.steps_taken
+    }
+}
+
 /// A scene's simulation (see `sandsim.Sim`).
 #[pyclass(module = "sandsim._sandsim", name = "Sim")]
 pub struct Sim {
@@ -37,7 +55,7 @@ pub struct Sim {
 }
 
 impl Sim {
-    fn state(&self) -> MutexGuard<'_, State> {
+    fn locked(&self) -> MutexGuard<'_, State> {
         // A panic while stepping would poison the lock; the state is then
         // still the last step's, which is what the caller sees.
         self.state.lock().unwrap_or_else(|p| p.into_inner())
@@ -75,7 +93,7 @@ impl Sim {
     #[pyo3(signature = (n = 1))]
     fn step(&self, py: Python<'_>, n: usize) -> PyResult<()> {
         py.detach(|| {
-            let mut guard = self.state();
+            let mut guard = self.locked();
             let State { sim, recorder } = &mut *guard;
             for _ in 0..n {
                 recorder.before_step(sim).map_err(|e| e.to_string())?;
@@ -87,34 +105,62 @@ impl Sim {
         .map_err(PyRuntimeError::new_err)
     }
 
+    /// The whole state now, and the recording so far (the facet meshes are
+    /// copied, not built again).
+    fn state(&self, py: Python<'_>) -> Snapshot {
+        py.detach(|| {
+            let s = self.locked();
+            Snapshot {
+                sim: Mutex::new(s.sim.snapshot()),
+                recorder: s.recorder.clone(),
+                steps_taken: s.sim.steps_taken(),
+            }
+        })
+    }
+
+    /// Goes back to `snapshot` (of this simulation): the steps after it
+    /// repeat to the bit. `ValueError` for a snapshot of another world.
+    fn set_state(&self, py: Python<'_>, snapshot: &Snapshot) -> PyResult<()> {
+        py.detach(|| {
+            let mut s = self.locked();
+            let theirs = snapshot.sim.lock().unwrap_or_else(|p| p.into_inner());
+            if !s.sim.restore(&theirs) {
+                return Err("this snapshot is of another world".to_string());
+            }
+            s.recorder = snapshot.recorder.clone();
+            Ok(())
+        })
+        .map_err(PyValueError::new_err)
+    }
+
     /// Simulated time, s.
     #[getter]
     fn time(&self) -> f64 {
-        self.state().sim.time()
+        self.locked().sim.time()
     }
 
     /// The time step, s.
     #[getter]
     fn timestep(&self) -> f64 {
-        self.state().sim.timestep()
+        self.locked().sim.timestep()
     }
 
     /// Steps taken so far.
     #[getter]
     fn steps_taken(&self) -> usize {
-        self.state().sim.steps_taken()
+        self.locked().sim.steps_taken()
     }
 
     /// The steps of the scene's duration.
     #[getter]
     fn steps_total(&self) -> usize {
-        self.state().sim.steps_total()
+        self.locked().sim.steps_total()
     }
 
     /// What the build noticed that is not an error, one line each.
     #[getter]
     fn notes(&self) -> Vec<String> {
-        self.state()
+        self.locked()
             .sim
             .notes()
             .iter()
@@ -125,14 +171,14 @@ impl Sim {
     /// The bodies' names, in scene order.
     #[getter]
     fn body_names(&self) -> Vec<String> {
-        let s = self.state();
+        let s = self.locked();
         s.sim.bodies().iter().map(|b| b.name.clone()).collect()
     }
 
     /// The robots' names, in scene order.
     #[getter]
     fn robot_names(&self) -> Vec<String> {
-        let s = self.state();
+        let s = self.locked();
         s.sim
             .robots()
             .iter()
@@ -145,7 +191,7 @@ impl Sim {
     /// force (N) and torque about its centre of mass (N m) of the last step.
     #[allow(clippy::type_complexity)]
     fn body_reading(&self, i: usize) -> PyResult<(V3, V3, V3, f64, V3, V3)> {
-        let s = self.state();
+        let s = self.locked();
         let i = index(i, s.sim.bodies().len(), "body")?;
         let r = s.sim.body_reading(i);
         Ok((
@@ -160,7 +206,7 @@ impl Sim {
 
     /// Body `i`'s pose: position (m) and orientation (x, y, z, w).
     fn body_pose(&self, i: usize) -> PyResult<(V3, [f64; 4])> {
-        let s = self.state();
+        let s = self.locked();
         let i = index(i, s.sim.bodies().len(), "body")?;
         let handle = s.sim.bodies()[i].handle;
         let body = &s.sim.world().bodies[handle];
@@ -169,7 +215,7 @@ impl Sim {
 
     /// Robot `r`'s actuated joints, in URDF order.
     fn joint_names(&self, r: usize) -> PyResult<Vec<String>> {
-        let s = self.state();
+        let s = self.locked();
         let r = index(r, s.sim.robots().len(), "robot")?;
         Ok(s.sim.robots()[r]
             .joint_names()
@@ -180,7 +226,7 @@ impl Sim {
     /// Robot `r`'s joint positions (rad or m, turning joints unwrapped) and
     /// velocities (rad/s or m/s), in the joint order.
     fn joint_states(&self, r: usize) -> PyResult<(Vec<f64>, Vec<f64>)> {
-        let s = self.state();
+        let s = self.locked();
         let r = index(r, s.sim.robots().len(), "robot")?;
         let states = s.sim.joint_states(r);
         Ok((
@@ -202,7 +248,7 @@ impl Sim {
         values: Vec<f64>,
         velocity: Option<Vec<f64>>,
     ) -> PyResult<()> {
-        let mut s = self.state();
+        let mut s = self.locked();
         let r = index(r, s.sim.robots().len(), "robot")?;
         let n = s.sim.robots()[r].joint_names().count();
         let rates = velocity.unwrap_or_else(|| vec![0.0; n]);
@@ -244,7 +290,7 @@ impl Sim {
     /// origin (m/s) and angular velocity (rad/s).
     #[allow(clippy::type_complexity)]
     fn base_state(&self, r: usize) -> PyResult<((V3, [f64; 4]), V3, V3)> {
-        let s = self.state();
+        let s = self.locked();
         let r = index(r, s.sim.robots().len(), "robot")?;
         let body = &s.sim.world().bodies[s.sim.robots()[r].root()];
         let p = isometry_from_rapier(body.position());
@@ -256,7 +302,7 @@ impl Sim {
 
     /// Robot `r`'s feet (link names), in order.
     fn foot_names(&self, r: usize) -> PyResult<Vec<String>> {
-        let s = self.state();
+        let s = self.locked();
         let r = index(r, s.sim.robots().len(), "robot")?;
         Ok(s.sim.robots()[r]
             .feet()
@@ -269,7 +315,7 @@ impl Sim {
     /// link origin (N m) of the last step, and the depth of its lowest
     /// point (m, negative above the sand).
     fn foot_reading(&self, r: usize, k: usize) -> PyResult<(V3, V3, f64)> {
-        let s = self.state();
+        let s = self.locked();
         let r = index(r, s.sim.robots().len(), "robot")?;
         let k = index(k, s.sim.robots()[r].feet().len(), "foot")?;
         let w = s.sim.foot_wrench(r, k);
@@ -280,7 +326,7 @@ impl Sim {
     /// prints it after the same steps (a JSON text).
     fn summary_json(&self, py: Python<'_>) -> PyResult<String> {
         py.detach(|| {
-            let s = self.state();
+            let s = self.locked();
             serde_json::to_string(&s.recorder.recording(&s.sim).summary())
         })
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))
