@@ -26,7 +26,7 @@ import numpy as np
 
 from . import _sandsim
 
-__all__ = ["Body", "Robot", "Scene", "Sim", "Snapshot", "load", "parse", "__version__"]
+__all__ = ["Body", "Robot", "Scene", "Sim", "Snapshot", "force", "load", "parse", "__version__"]
 __version__: str = _sandsim.__version__
 
 Scene = _sandsim.Scene
@@ -44,6 +44,13 @@ def parse(text: str, path: PathLike = "scene.toml") -> Scene:
     """Validates the scene ``text`` as if read from ``path`` (relative paths in
     it are found from there)."""
     return _sandsim.parse(text, os.fspath(path))
+
+
+def force(scene: Scene) -> Dict[str, Any]:
+    """The granular wrench (N, N m) on every body of ``scene`` at its initial
+    state and on every robot foot pressed straight down: what
+    ``sandsim force --json`` prints, as a dict."""
+    return json.loads(_sandsim.force_json(scene))
 
 
 def _array(values: Any) -> np.ndarray:
@@ -199,6 +206,12 @@ class Sim:
         repeat to the bit. ``ValueError`` for a snapshot of another world."""
         self._inner.set_state(snapshot)
 
+    @property
+    def stats(self) -> Dict[str, int]:
+        """The granular plugin's counters since the build (bodies evaluated,
+        reused, culled; law evaluations; facets by kind)."""
+        return dict(self._inner.stats)
+
     def summary(self) -> Dict[str, Any]:
         """The figures of ``sandsim run --json`` for the steps taken so far
         (distance, work, sinkage, foot forces; final depths of bodies)."""
@@ -206,3 +219,18 @@ class Sim:
 
     def __repr__(self) -> str:
         return f"Sim(t={self.time} s, {len(self.bodies)} bodies, {len(self.robots)} robots)"
+
+
+# Gymnasium environments, registered when Gymnasium is installed
+# (``pip install ./python[gym]``; see ``sandsim.envs``).
+try:
+    import gymnasium as _gymnasium
+except ImportError:  # pragma: no cover - Gymnasium is optional
+    _gymnasium = None
+if _gymnasium is not None:
+    for _id, _entry in [
+        ("sandsim/HexapodWalk-v0", "sandsim.envs:HexapodWalkEnv"),
+        ("sandsim/BurrowerDig-v0", "sandsim.envs:BurrowerDigEnv"),
+    ]:
+        if _id not in _gymnasium.registry:
+            _gymnasium.register(id=_id, entry_point=_entry)

@@ -58,7 +58,7 @@ def test_import():
     assert isinstance(sandsim.__version__, str) and sandsim.__version__
 
 
-@pytest.mark.parametrize("name, duration", [("hexapod", 1.0), ("drop", 0.6)])
+@pytest.mark.parametrize("name, duration", [("hexapod", 5.0), ("drop", 0.6)])
 def test_a_python_run_gives_the_command_lines_summary_to_the_bit(tmp_path, name, duration):
     world = world_copy(tmp_path, name, duration)
     try:
@@ -266,3 +266,22 @@ def test_set_state_repeats_the_next_thousand_steps_to_the_bit():
     other = sandsim.Sim(sandsim.load(WORLDS / "drop.toml"))
     with pytest.raises(ValueError, match="another world"):
         sim.set_state(other.state())
+
+
+def test_the_law_and_the_counters_from_python():
+    expected = json.loads(
+        subprocess.run(
+            [str(sandsim_binary()), "force", str(WORLDS / "probes.toml"), "--json"],
+            capture_output=True, text=True, check=True,
+        ).stdout
+    )
+    assert sandsim.force(sandsim.load(WORLDS / "probes.toml")) == expected
+    # Bodies above the sand cost nothing: the drop world's two bodies fall
+    # 20 cm before they reach it, culled at every one of the first 10 steps.
+    sim = sandsim.Sim(sandsim.load(WORLDS / "drop.toml"))
+    sim.step(10)
+    stats = sim.stats
+    assert stats["steps"] == 10 and stats["bodies_culled"] == 20
+    assert stats["law_evaluations"] == 0
+    sim.step(400)
+    assert sim.stats["law_evaluations"] > 0

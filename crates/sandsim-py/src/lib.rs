@@ -21,6 +21,7 @@ pub mod sim;
 fn _sandsim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scene::load, m)?)?;
     m.add_function(wrap_pyfunction!(scene::parse, m)?)?;
+    m.add_function(wrap_pyfunction!(scene::force_json, m)?)?;
     m.add_class::<scene::Scene>()?;
     m.add_class::<sim::Sim>()?;
     m.add_class::<sim::Snapshot>()?;

@@ -38,6 +38,17 @@ pub fn parse(text: &str, path: PathBuf) -> PyResult<Scene> {
         .map_err(value_error)
 }
 
+/// The granular wrench on every body at its initial state and on every
+/// robot foot pressed straight down (what `sandsim force --json` prints),
+/// as a JSON text.
+#[pyfunction]
+pub fn force_json(py: Python<'_>, scene: &Scene) -> PyResult<String> {
+    let wrenches = py
+        .detach(|| sandsim_scene::initial_wrenches(&scene.inner))
+        .map_err(value_error)?;
+    serde_json::to_string(&wrenches).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 impl Scene {
     /// Changes a field with `edit`, validates the scene again, and restores
     /// it if the change is refused.

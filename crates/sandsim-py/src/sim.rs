@@ -6,6 +6,7 @@ use std::sync::{Mutex, MutexGuard};
 use nalgebra::{Isometry3, Vector3};
 use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
 use sandsim_scene::{Observer, Recorder};
 use sandsim_urdf::actuators::Command;
@@ -166,6 +167,32 @@ impl Sim {
             .iter()
             .map(|n| n.to_string())
             .collect()
+    }
+
+    /// The plugin's counters since the build: steps, bodies evaluated,
+    /// reused and culled, law and leading evaluations, facets by kind.
+    #[getter]
+    fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let c = self.locked().sim.stats();
+        let d = PyDict::new(py);
+        for (name, value) in [
+            ("steps", c.steps),
+            ("bodies_evaluated", c.bodies_evaluated),
+            ("bodies_reused", c.bodies_reused),
+            ("bodies_culled", c.bodies_culled),
+            ("joint_spaces", c.joint_spaces),
+            ("law_evaluations", c.law_evaluations),
+            ("leading_evaluations", c.leading_evaluations),
+            ("drag_evaluations", c.drag_evaluations),
+            ("quasi_static_facets", c.quasi_static_facets),
+            ("drag_facets", c.drag_facets),
+            ("tangential_facets", c.tangential_facets),
+            ("clipped_facets", c.clipped_facets),
+            ("grouped_facets", c.grouped_facets),
+        ] {
+            d.set_item(name, value)?;
+        }
+        Ok(d)
     }
 
     /// The bodies' names, in scene order.
