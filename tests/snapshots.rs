@@ -72,6 +72,15 @@ fn a_snapshot_of_another_world_is_refused() {
     hexapod.step().unwrap();
     assert!(!hexapod.restore(&drop.snapshot()));
     assert_eq!(hexapod.steps_taken(), 1);
+    // The same scene file with another medium is another world too.
+    let mut stiffer = robot_scene("hexapod", 1e-3, 0.1);
+    stiffer.medium.alpha = 70.0;
+    let stiffer = Sim::build(&stiffer).unwrap();
+    assert!(!hexapod.restore(&stiffer.snapshot()));
+    // A sibling built from the same scene is the same world.
+    let sibling = Sim::build(&robot_scene("hexapod", 1e-3, 0.1)).unwrap();
+    assert!(hexapod.restore(&sibling.snapshot()));
+    assert_eq!(hexapod.steps_taken(), 0);
 }
 
 #[test]

@@ -2,16 +2,17 @@
 values; the package `sandsim` wraps them in NumPy arrays. SI units."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 __version__: str
 
-_V3 = Tuple[float, float, float]
-_Quat = Tuple[float, float, float, float]
+_V3 = List[float]  # three floats
+_Quat = List[float]  # x, y, z, w
 
 class Scene:
     @property
-    def path(self) -> str: ...
+    def path(self) -> Path: ...
     timestep: float
     """The time step, s (setting it validates the scene again; ValueError undoes it)."""
     duration: float

@@ -153,7 +153,7 @@ class HexapodWalkEnv(_SandEnv):
         reward = (position[0] - x0) / period - self.effort_cost * float(np.mean(a * a))
         x, y = quaternion[0], quaternion[1]
         up_z = 1.0 - 2.0 * (x * x + y * y)  # the base's z axis, its world z
-        terminated = bool(up_z < 0.0 or position[2] < 0.0)
+        terminated = bool(up_z < 0.0 or position[2] < self._scene.medium["surface"])
         info = {"time": self.sim.time}
         return self._observation(), float(reward), terminated, self._truncated(), info
 

@@ -28,6 +28,7 @@ def test_the_packaged_worlds_are_the_repositorys():
 
 
 @pytest.mark.parametrize("name", ["sandsim/HexapodWalk-v0", "sandsim/BurrowerDig-v0"])
+@pytest.mark.filterwarnings("error")  # the checker only warns of an observation out of its space
 def test_the_envs_pass_gymnasiums_checker(name):
     env = gym.make(name)
     check_env(env.unwrapped, skip_render_check=True)
@@ -48,10 +49,10 @@ def run(env, seed, steps):
     return np.array(trace), np.array(rewards), terminated, truncated
 
 
-def test_an_episode_is_seeded_reset_and_truncated():
+def test_an_episode_resets_to_its_snapshot_and_is_truncated():
     env = gym.make("sandsim/HexapodWalk-v0", episode_seconds=1.0)
     first = run(env, 3, 100)
-    again = run(env, 3, 100)  # reset to the snapshot: the same episode
+    again = run(env, 3, 100)  # reset to the snapshot: the same episode, to the bit
     assert first[0].tobytes() == again[0].tobytes() and first[1].tobytes() == again[1].tobytes()
     obs, rewards, terminated, truncated = first
     # 1 s at 20 ms a control period: 50 periods, then truncated.

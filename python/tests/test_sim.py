@@ -218,25 +218,32 @@ def test_a_missing_file_and_a_refused_edit():
 
 
 def test_stepping_releases_the_gil():
+    import time
+
     sim = sandsim.Sim(sandsim.load(WORLDS / "hexapod.toml"))
-    counted = [0]
+    ticks = []
     done = threading.Event()
 
-    def count():
+    def tick():
         while not done.is_set():
-            counted[0] += 1
+            ticks.append(time.perf_counter())
 
-    thread = threading.Thread(target=count)
+    thread = threading.Thread(target=tick)
     thread.start()
     try:
-        start = counted[0]
+        time.sleep(0.05)
+        started = time.perf_counter()
         sim.step(1500)
-        during = counted[0] - start
+        ended = time.perf_counter()
     finally:
         done.set()
         thread.join()
-    # With the GIL held for the whole call the other thread could not count.
-    assert during > 1000, during
+    during = [t for t in ticks if started <= t <= ended]
+    gaps = np.diff([started] + during + [ended])
+    # The other thread ran all through the step: with the GIL held for the
+    # call it would stop for the whole of it (the largest gap would be the
+    # step's wall time); a quarter leaves room for a loaded machine.
+    assert gaps.max() < 0.25 * (ended - started), (gaps.max(), ended - started)
 
 
 def test_the_medium_changes_between_episodes():

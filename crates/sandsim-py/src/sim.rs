@@ -3,6 +3,8 @@
 
 use std::sync::{Mutex, MutexGuard};
 
+use pyo3::sync::MutexExt;
+
 use nalgebra::{Isometry3, Vector3};
 use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -29,7 +31,14 @@ fn pose(p: &Isometry3<f64>) -> (V3, [f64; 4]) {
 struct State {
     sim: sandsim_scene::Sim,
     recorder: Recorder,
+    /// Why stepping stopped (a non-finite state, a panic caught): it does
+    /// not step again until `set_state`.
+    broken: Option<String>,
 }
+
+/// Steps taken between two checks for Python's signals (Ctrl-C), about
+/// 0.1 s of the hexapod.
+const STEPS_PER_CHECK: usize = 128;
 
 /// A simulation's whole state at one step, with its recording so far (see
 /// `sandsim.Sim.state`).
@@ -56,10 +65,19 @@ pub struct Sim {
 }
 
 impl Sim {
+    /// The state, from code that has let go of the GIL (a step elsewhere
+    /// may hold the lock for long). A poisoned lock is taken as it is: every
+    /// panic while stepping is caught and marks the state `broken`.
     fn locked(&self) -> MutexGuard<'_, State> {
-        // A panic while stepping would poison the lock; the state is then
-        // still the last step's, which is what the caller sees.
         self.state.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// The state, from code that holds the GIL: waits for the lock without
+    /// it, so that a step in another thread does not stop every thread.
+    fn attached(&self, py: Python<'_>) -> MutexGuard<'_, State> {
+        self.state
+            .lock_py_attached(py)
+            .unwrap_or_else(|p| p.into_inner())
     }
 }
 
@@ -78,32 +96,61 @@ fn index(i: usize, n: usize, what: &str) -> PyResult<usize> {
 impl Sim {
     /// Builds the world of `scene` (meshes, robots, the plugin).
     #[new]
-    fn new(scene: &Scene) -> PyResult<Self> {
-        let mut sim = sandsim_scene::Sim::build(&scene.inner).map_err(value_error)?;
+    fn new(py: Python<'_>, scene: &Scene) -> PyResult<Self> {
+        let mut sim = py
+            .detach(|| sandsim_scene::Sim::build(&scene.inner))
+            .map_err(value_error)?;
         let mut recorder = Recorder::new(&sim);
         recorder
             .start(&mut sim)
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         Ok(Sim {
-            state: Mutex::new(State { sim, recorder }),
+            state: Mutex::new(State {
+                sim,
+                recorder,
+                broken: None,
+            }),
         })
     }
 
-    /// Takes `n` steps, without the GIL. A body or robot reaching a
-    /// non-finite state raises `RuntimeError` (the steps before it stand).
+    /// Takes `n` steps, without the GIL, looking for Ctrl-C between chunks
+    /// of them. A body or robot reaching a non-finite state (or a panic in
+    /// the engine, caught) raises `RuntimeError`; the steps before it stand,
+    /// and the simulation refuses to step again until `set_state`.
     #[pyo3(signature = (n = 1))]
     fn step(&self, py: Python<'_>, n: usize) -> PyResult<()> {
-        py.detach(|| {
-            let mut guard = self.locked();
-            let State { sim, recorder } = &mut *guard;
-            for _ in 0..n {
-                recorder.before_step(sim).map_err(|e| e.to_string())?;
-                sim.step().map_err(|e| e.to_string())?;
-                recorder.after_step(sim).map_err(|e| e.to_string())?;
-            }
-            Ok::<(), String>(())
-        })
-        .map_err(PyRuntimeError::new_err)
+        let mut left = n;
+        while left > 0 {
+            let chunk = left.min(STEPS_PER_CHECK);
+            py.detach(|| {
+                let mut guard = self.locked();
+                let State {
+                    sim,
+                    recorder,
+                    broken,
+                } = &mut *guard;
+                if let Some(why) = broken {
+                    return Err(format!("{why} (set_state to go on)"));
+                }
+                let stepped = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    for _ in 0..chunk {
+                        recorder.before_step(sim).map_err(|e| e.to_string())?;
+                        sim.step().map_err(|e| e.to_string())?;
+                        recorder.after_step(sim).map_err(|e| e.to_string())?;
+                    }
+                    Ok::<(), String>(())
+                }))
+                .unwrap_or_else(|_| Err("the engine panicked while stepping".to_string()));
+                if let Err(why) = &stepped {
+                    *broken = Some(why.clone());
+                }
+                stepped
+            })
+            .map_err(PyRuntimeError::new_err)?;
+            left -= chunk;
+            py.check_signals()?;
+        }
+        Ok(())
     }
 
     /// The whole state now, and the recording so far (the facet meshes are
@@ -129,6 +176,7 @@ impl Sim {
                 return Err("this snapshot is of another world".to_string());
             }
             s.recorder = snapshot.recorder.clone();
+            s.broken = None;
             Ok(())
         })
         .map_err(PyValueError::new_err)
@@ -136,32 +184,32 @@ impl Sim {
 
     /// Simulated time, s.
     #[getter]
-    fn time(&self) -> f64 {
-        self.locked().sim.time()
+    fn time(&self, py: Python<'_>) -> f64 {
+        self.attached(py).sim.time()
     }
 
     /// The time step, s.
     #[getter]
-    fn timestep(&self) -> f64 {
-        self.locked().sim.timestep()
+    fn timestep(&self, py: Python<'_>) -> f64 {
+        self.attached(py).sim.timestep()
     }
 
     /// Steps taken so far.
     #[getter]
-    fn steps_taken(&self) -> usize {
-        self.locked().sim.steps_taken()
+    fn steps_taken(&self, py: Python<'_>) -> usize {
+        self.attached(py).sim.steps_taken()
     }
 
     /// The steps of the scene's duration.
     #[getter]
-    fn steps_total(&self) -> usize {
-        self.locked().sim.steps_total()
+    fn steps_total(&self, py: Python<'_>) -> usize {
+        self.attached(py).sim.steps_total()
     }
 
     /// What the build noticed that is not an error, one line each.
     #[getter]
-    fn notes(&self) -> Vec<String> {
-        self.locked()
+    fn notes(&self, py: Python<'_>) -> Vec<String> {
+        self.attached(py)
             .sim
             .notes()
             .iter()
@@ -173,7 +221,7 @@ impl Sim {
     /// reused and culled, law and leading evaluations, facets by kind.
     #[getter]
     fn stats<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let c = self.locked().sim.stats();
+        let c = self.attached(py).sim.stats();
         let d = PyDict::new(py);
         for (name, value) in [
             ("steps", c.steps),
@@ -197,15 +245,15 @@ impl Sim {
 
     /// The bodies' names, in scene order.
     #[getter]
-    fn body_names(&self) -> Vec<String> {
-        let s = self.locked();
+    fn body_names(&self, py: Python<'_>) -> Vec<String> {
+        let s = self.attached(py);
         s.sim.bodies().iter().map(|b| b.name.clone()).collect()
     }
 
     /// The robots' names, in scene order.
     #[getter]
-    fn robot_names(&self) -> Vec<String> {
-        let s = self.locked();
+    fn robot_names(&self, py: Python<'_>) -> Vec<String> {
+        let s = self.attached(py);
         s.sim
             .robots()
             .iter()
@@ -217,8 +265,8 @@ impl Sim {
     /// angular velocity (rad/s), depth of its lowest point (m), granular
     /// force (N) and torque about its centre of mass (N m) of the last step.
     #[allow(clippy::type_complexity)]
-    fn body_reading(&self, i: usize) -> PyResult<(V3, V3, V3, f64, V3, V3)> {
-        let s = self.locked();
+    fn body_reading(&self, py: Python<'_>, i: usize) -> PyResult<(V3, V3, V3, f64, V3, V3)> {
+        let s = self.attached(py);
         let i = index(i, s.sim.bodies().len(), "body")?;
         let r = s.sim.body_reading(i);
         Ok((
@@ -232,8 +280,8 @@ impl Sim {
     }
 
     /// Body `i`'s pose: position (m) and orientation (x, y, z, w).
-    fn body_pose(&self, i: usize) -> PyResult<(V3, [f64; 4])> {
-        let s = self.locked();
+    fn body_pose(&self, py: Python<'_>, i: usize) -> PyResult<(V3, [f64; 4])> {
+        let s = self.attached(py);
         let i = index(i, s.sim.bodies().len(), "body")?;
         let handle = s.sim.bodies()[i].handle;
         let body = &s.sim.world().bodies[handle];
@@ -241,8 +289,8 @@ impl Sim {
     }
 
     /// Robot `r`'s actuated joints, in URDF order.
-    fn joint_names(&self, r: usize) -> PyResult<Vec<String>> {
-        let s = self.locked();
+    fn joint_names(&self, py: Python<'_>, r: usize) -> PyResult<Vec<String>> {
+        let s = self.attached(py);
         let r = index(r, s.sim.robots().len(), "robot")?;
         Ok(s.sim.robots()[r]
             .joint_names()
@@ -252,8 +300,8 @@ impl Sim {
 
     /// Robot `r`'s joint positions (rad or m, turning joints unwrapped) and
     /// velocities (rad/s or m/s), in the joint order.
-    fn joint_states(&self, r: usize) -> PyResult<(Vec<f64>, Vec<f64>)> {
-        let s = self.locked();
+    fn joint_states(&self, py: Python<'_>, r: usize) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        let s = self.attached(py);
         let r = index(r, s.sim.robots().len(), "robot")?;
         let states = s.sim.joint_states(r);
         Ok((
@@ -270,12 +318,13 @@ impl Sim {
     #[pyo3(signature = (r, mode, values, velocity = None))]
     fn command_joints(
         &self,
+        py: Python<'_>,
         r: usize,
         mode: &str,
         values: Vec<f64>,
         velocity: Option<Vec<f64>>,
     ) -> PyResult<()> {
-        let mut s = self.locked();
+        let mut s = self.attached(py);
         let r = index(r, s.sim.robots().len(), "robot")?;
         let n = s.sim.robots()[r].joint_names().count();
         let rates = velocity.unwrap_or_else(|| vec![0.0; n]);
@@ -316,8 +365,8 @@ impl Sim {
     /// Robot `r`'s base (root link): pose (m; x, y, z, w), velocity of its
     /// origin (m/s) and angular velocity (rad/s).
     #[allow(clippy::type_complexity)]
-    fn base_state(&self, r: usize) -> PyResult<((V3, [f64; 4]), V3, V3)> {
-        let s = self.locked();
+    fn base_state(&self, py: Python<'_>, r: usize) -> PyResult<((V3, [f64; 4]), V3, V3)> {
+        let s = self.attached(py);
         let r = index(r, s.sim.robots().len(), "robot")?;
         let body = &s.sim.world().bodies[s.sim.robots()[r].root()];
         let p = isometry_from_rapier(body.position());
@@ -328,8 +377,8 @@ impl Sim {
     }
 
     /// Robot `r`'s feet (link names), in order.
-    fn foot_names(&self, r: usize) -> PyResult<Vec<String>> {
-        let s = self.locked();
+    fn foot_names(&self, py: Python<'_>, r: usize) -> PyResult<Vec<String>> {
+        let s = self.attached(py);
         let r = index(r, s.sim.robots().len(), "robot")?;
         Ok(s.sim.robots()[r]
             .feet()
@@ -341,8 +390,8 @@ impl Sim {
     /// Foot `k` of robot `r`: the granular force (N) and torque about the
     /// link origin (N m) of the last step, and the depth of its lowest
     /// point (m, negative above the sand).
-    fn foot_reading(&self, r: usize, k: usize) -> PyResult<(V3, V3, f64)> {
-        let s = self.locked();
+    fn foot_reading(&self, py: Python<'_>, r: usize, k: usize) -> PyResult<(V3, V3, f64)> {
+        let s = self.attached(py);
         let r = index(r, s.sim.robots().len(), "robot")?;
         let k = index(k, s.sim.robots()[r].feet().len(), "foot")?;
         let w = s.sim.foot_wrench(r, k);

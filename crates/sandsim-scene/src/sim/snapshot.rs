@@ -70,20 +70,27 @@ impl Sim {
     }
 
     /// Goes back to `snapshot`, which must be of this simulation (taken
-    /// from it or from a snapshot of it). Returns `false`, changing nothing,
-    /// for a snapshot of another scene file or world (its bodies, robots or
-    /// time step differ).
+    /// from it or from a snapshot of it, or of a simulation built from the
+    /// same scene). Returns `false`, changing nothing, for a snapshot of
+    /// another world: another scene file, time step, duration, medium or
+    /// gravity, or other bodies or robots.
     pub fn restore(&mut self, snapshot: &Snapshot) -> bool {
         let theirs = &snapshot.sim;
         let same = theirs.file == self.file
             && theirs.dt == self.dt
+            && theirs.steps_total == self.steps_total
+            && theirs.medium == self.medium
+            && theirs.gravity == self.gravity
             && theirs.bodies.len() == self.bodies.len()
             && theirs.robots.len() == self.robots.len()
             && theirs
                 .bodies
                 .iter()
                 .zip(&self.bodies)
-                .all(|(a, b)| a.name == b.name && a.handle == b.handle);
+                .all(|(a, b)| a.name == b.name && a.handle == b.handle)
+            && theirs.robots.iter().zip(&self.robots).all(|(a, b)| {
+                a.name == b.name && a.links == b.links && a.feet.len() == b.feet.len()
+            });
         if same {
             *self = theirs.copy();
         }
