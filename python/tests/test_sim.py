@@ -83,17 +83,21 @@ def test_readings_are_si_arrays():
     assert sphere.name == "sphere"
     position, quaternion = sphere.pose()
     assert position.shape == (3,) and quaternion.shape == (4,)
-    # Released at rest with its lowest point 20 cm above the sand.
+    # Released at rest with its lowest point 20 cm above the sand (1e-7 m:
+    # rapier's positions are f32, 1.5e-8 m apart near 0.2 m).
     assert position[2] == pytest.approx(0.2127, abs=1e-7)
     assert np.linalg.norm(quaternion) == pytest.approx(1.0)
     assert sphere.depth() == pytest.approx(-0.2, abs=1e-7)
     sim.step(600)
     # At rest in the sand, 4.76 cm deep (the exact solution: 47.58 mm).
     v, w = sphere.twist()
+    # 1e-6 m/s: the recorder's rest speed (REST_SPEED); held, it is f32 noise.
     assert np.linalg.norm(v) < 1e-6 and np.linalg.norm(w) < 1e-6
     assert sphere.depth() == pytest.approx(sim.summary()["bodies"][0]["final_depth"])
+    # 1e-3: the 1 ms step and the R/50 mesh, as the Rust drop tests bound it.
     assert sphere.depth() == pytest.approx(0.04758, rel=1e-3)
-    # Held: the sand carries its weight, 0.07 kg x 9.81 m/s^2.
+    # Held: the sand carries its weight, 0.07 kg x 9.81 m/s^2 (1e-6: the
+    # hold's force goes to rapier in f32).
     force, _ = sphere.wrench()
     assert force[2] == pytest.approx(0.07 * 9.81, rel=1e-6)
 
@@ -119,8 +123,11 @@ def test_a_robot_stands_on_the_sand_and_takes_commands(tmp_path):
     assert wrenches[:, 2].sum() == pytest.approx(5.0 * 9.81, rel=0.01)
     assert (robot.foot_depths() > 0).all()
     position, quaternion = robot.base_pose()
+    # Standing: the base between its 16 cm start and 10 cm (the legs sunk in).
     assert 0.1 < position[2] < 0.16 and np.linalg.norm(quaternion) == pytest.approx(1.0)
-    # Commanded to hold where they are, the hips stay within a milliradian.
+    # Commanded to hold where they are, the hips stay within a milliradian
+    # (the servo's static error under the legs' load is far below it) and
+    # turn slower than 0.01 rad/s.
     held = robot.joint_positions()
     robot.command("position", held)
     sim.step(500)

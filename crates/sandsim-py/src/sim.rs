@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Vector3};
 use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sandsim_rapier::adapter::{isometry_from_rapier, vector_from_rapier};
+use sandsim_rapier::adapter::isometry_from_rapier;
 use sandsim_scene::{Observer, Recorder};
 use sandsim_urdf::actuators::Command;
 
@@ -46,7 +46,6 @@ const STEPS_PER_CHECK: usize = 128;
 pub struct Snapshot {
     sim: Mutex<sandsim_scene::Snapshot>,
     recorder: Recorder,
-    steps_taken: usize,
 }
 
 #[pymethods]
@@ -54,7 +53,10 @@ impl Snapshot {
     /// The step it was taken at.
     #[getter]
     fn steps_taken(&self) -> usize {
-        self.steps_taken
+        self.sim
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .steps_taken()
     }
 }
 
@@ -161,7 +163,6 @@ impl Sim {
             Snapshot {
                 sim: Mutex::new(s.sim.snapshot()),
                 recorder: s.recorder.clone(),
-                steps_taken: s.sim.steps_taken(),
             }
         })
     }
@@ -369,11 +370,8 @@ impl Sim {
         let s = self.attached(py);
         let r = index(r, s.sim.robots().len(), "robot")?;
         let body = &s.sim.world().bodies[s.sim.robots()[r].root()];
-        let p = isometry_from_rapier(body.position());
-        let w = vector_from_rapier(body.angvel());
-        let com = vector_from_rapier(body.mass_properties().world_com);
-        let v = vector_from_rapier(body.linvel()) + w.cross(&(p.translation.vector - com));
-        Ok((pose(&p), v3(&v), v3(&w)))
+        let (v, w) = s.sim.base_twist(r);
+        Ok((pose(&isometry_from_rapier(body.position())), v3(&v), v3(&w)))
     }
 
     /// Robot `r`'s feet (link names), in order.

@@ -203,7 +203,15 @@ impl Sim {
     /// Body `i`'s pose, the velocity of its origin, its angular velocity and
     /// its centre of mass (m, m/s, rad/s, world frame).
     fn body_motion(&self, i: usize) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Point3<f64>) {
-        let rb = &self.world.bodies[self.bodies[i].handle];
+        self.motion_of(self.bodies[i].handle)
+    }
+
+    /// The same of any rigid body of the world.
+    fn motion_of(
+        &self,
+        handle: rapier3d::prelude::RigidBodyHandle,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Point3<f64>) {
+        let rb = &self.world.bodies[handle];
         let position = vector_from_rapier(rb.translation());
         let com = Point3::from(vector_from_rapier(rb.mass_properties().world_com));
         let w = vector_from_rapier(rb.angvel());
@@ -232,6 +240,13 @@ impl Sim {
     pub fn base_position(&self, r: usize) -> Vector3<f64> {
         let base = self.world.bodies[self.robots[r].root].translation();
         Vector3::new(base.x as f64, base.y as f64, base.z as f64)
+    }
+
+    /// Robot `r`'s base (root link): the velocity of its origin (m/s) and
+    /// its angular velocity (rad/s), world frame.
+    pub fn base_twist(&self, r: usize) -> (Vector3<f64>, Vector3<f64>) {
+        let (_, velocity, w, _) = self.motion_of(self.robots[r].root);
+        (velocity, w)
     }
 
     /// Depth below the free surface of the lowest point of robot `r`'s foot

@@ -68,7 +68,16 @@ impl Sim {
     pub fn snapshot(&self) -> Snapshot {
         Snapshot { sim: self.copy() }
     }
+}
 
+impl Snapshot {
+    /// The steps the simulation had taken when it was taken.
+    pub fn steps_taken(&self) -> usize {
+        self.sim.steps_taken
+    }
+}
+
+impl Sim {
     /// Goes back to `snapshot`, which must be of this simulation (taken
     /// from it or from a snapshot of it, or of a simulation built from the
     /// same scene). Returns `false`, changing nothing, for a snapshot of
