@@ -5,10 +5,10 @@
 
 use nalgebra::{DVector, Point3, Vector3, Vector6};
 use rapier3d::prelude::{ColliderSet, MultibodyIndex, MultibodyJointSet, RigidBodySet};
-use sandsim_law::Wrench;
+use sandsim_law::{Law, Wrench};
 
 use crate::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
-use crate::couple::{halves, six, solve, Foot, JointSpace, Servos};
+use crate::couple::{halves, six, solve, Foot, JointSpace, Rounds, Servos};
 use crate::evaluate::{BodyEvaluator, Share};
 use crate::handover::set_user_wrench;
 use crate::predict::{Before, Step, Twist};
@@ -240,11 +240,14 @@ impl GranularForces {
         // law was evaluated at (only the leading facets change). With the
         // inertial drag on, the law depends on the speed too: the hull's
         // premise (a fixed set of impulses, one law a direction) fails, and
-        // the first law stands alone.
-        let rounds = if self.split.is_some() {
-            0
+        // the first law stands alone. RFT is not a law of maximum
+        // dissipation: its rounds settle each foot's law instead (`settle`).
+        let rounds = if self.split.is_some() || self.leading_rounds == 0 {
+            Rounds::Hull(0)
+        } else if self.medium.law() == Law::Rft {
+            Rounds::Settle(crate::LEADING_ROUNDS_MAX)
         } else {
-            self.leading_rounds
+            Rounds::Hull(self.leading_rounds)
         };
         let mut counted = PluginStats::default();
         let mut law_at = |i: usize, twist: &Vector6<f64>| {

@@ -109,6 +109,13 @@ impl GranularForces {
     /// the impulse of least kinetic energy among the combinations of the
     /// laws found (0.0 %, at 2.2 times the world's cost a step;
     /// docs/plugin.md). Zero keeps the single evaluation.
+    ///
+    /// Under [`Law::Rft`](sandsim_law::Law::Rft), which is not a law of
+    /// maximum dissipation, any value but zero asks each foot's law again
+    /// until it settles (it moves by under 1e-3 of itself), at most
+    /// [`LEADING_ROUNDS_MAX`](crate::LEADING_ROUNDS_MAX) times, each round
+    /// moving it half of the way to the law at the foot's end twist
+    /// (docs/rft.md).
     pub fn set_leading_rounds(&mut self, rounds: usize) {
         self.leading_rounds = rounds.min(crate::LEADING_ROUNDS_MAX);
     }

@@ -26,8 +26,10 @@ use crate::predict::Step;
 
 mod hull;
 mod servo;
+mod settle;
 mod solve;
 pub(crate) use servo::Servos;
+pub(crate) use settle::Rounds;
 pub(crate) use solve::{solve, Foot};
 pub use solve::{LEADING_ROUNDS, LEADING_ROUNDS_MAX};
 
@@ -277,3 +279,5 @@ pub(crate) fn halves(x: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
 
 #[cfg(test)]
 mod rapier_tests;
+#[cfg(test)]
+mod settle_tests;

@@ -5,6 +5,7 @@
 use nalgebra::{Matrix6, Vector6};
 
 use super::hull::{Hull, MAX_POINTS};
+use super::settle::{relax, Rounds};
 use super::Mobility;
 
 /// The law of foot `i` (N, N m about its link's centre of mass) for its link
@@ -58,13 +59,16 @@ pub(crate) struct Foot {
 /// held at the twist the foot ends the step with, and re-solves with each
 /// foot's impulse the one of least kinetic energy among the convex
 /// combinations of zero and its laws so far (the medium's impulses form a
-/// convex set of which each law is an extreme point, `hull`). `law_at` may
-/// return `None` (the foot keeps what it has).
+/// convex set of which each law is an extreme point, `hull`). That holds
+/// for a law of maximum dissipation ([`Rounds::Hull`]); for one that is not
+/// (RFT), each round moves every foot's law towards the law at its end
+/// twist instead ([`Rounds::Settle`], `settle`). `law_at` may return `None`
+/// (the foot keeps what it has).
 pub(crate) fn solve(
     mobility: &Mobility,
     feet: &[Foot],
     dt: f64,
-    rounds: usize,
+    rounds: Rounds,
     law_at: &mut LawAt,
 ) -> Option<Vec<Vector6<f64>>> {
     let mut impulses = vec![Vector6::zeros(); mobility.len()];
@@ -79,7 +83,11 @@ pub(crate) fn solve(
     // second one, and whether the last sweep held it.
     let mut hulls: Vec<Option<Hull>> = feet.iter().map(|_| None).collect();
     let mut held = vec![false; feet.len()];
-    for round in 0..=rounds {
+    // Per foot: the law its sweeps use (the first law, but under
+    // `Rounds::Settle`).
+    let mut laws: Vec<Vector6<f64>> = feet.iter().map(|f| f.law).collect();
+    let count = rounds.count();
+    for round in 0..=count {
         let (sweeps, tolerance) = if round == 0 {
             (SWEEPS, 1e-12)
         } else {
@@ -93,7 +101,7 @@ pub(crate) fn solve(
                 let a = mobility.block(foot.link, foot.link);
                 // The twist this link would end the step with, given the others.
                 let u = foot.free + mobility.response(foot.link, &impulses) - a * own;
-                let (next, hold) = resist(a, mass, &foot.law, &u, dt);
+                let (next, hold) = resist(a, mass, &laws[f], &u, dt);
                 held[f] = hold;
                 let next = match &mut hulls[f] {
                     Some(hull) if !hold => hull.least_energy(&u),
@@ -112,7 +120,17 @@ pub(crate) fn solve(
                 break;
             }
         }
-        if round == rounds || !grow(mobility, feet, dt, &impulses, &held, &mut hulls, law_at) {
+        if round == count {
+            break;
+        }
+        let more = match rounds {
+            Rounds::Hull(_) => grow(mobility, feet, dt, &impulses, &held, &mut hulls, law_at),
+            Rounds::Settle(_) => relax(&mut laws, |f| {
+                let end = moving_end(mobility, &feet[f], &impulses).filter(|_| !held[f])?;
+                law_at(f, &end)
+            }),
+        };
+        if !more {
             break;
         }
     }
@@ -156,12 +174,9 @@ fn grow(
         if held[f] || hulls[f].as_ref().is_some_and(Hull::is_full) {
             continue;
         }
-        let end = foot.free + mobility.response(foot.link, impulses);
-        // A foot the hull stops (to a billionth of its free twist, the
-        // rounding of the minimiser) has no direction to ask the law about.
-        if end.amax() <= 1e-9 * foot.free.amax() || end.amax() < f32::MIN_POSITIVE as f64 {
+        let Some(end) = moving_end(mobility, foot, impulses) else {
             continue;
-        }
+        };
         let Some(law) = law_at(f, &end) else {
             continue;
         };
@@ -180,6 +195,15 @@ fn grow(
         }
     }
     grown
+}
+
+/// The twist `foot` ends the step with under `impulses`, if it still moves:
+/// a foot stopped (to a billionth of its free twist, the rounding of the
+/// minimisers) has no direction to ask the law about.
+fn moving_end(mobility: &Mobility, foot: &Foot, impulses: &[Vector6<f64>]) -> Option<Vector6<f64>> {
+    let end = foot.free + mobility.response(foot.link, impulses);
+    let stopped = end.amax() <= 1e-9 * foot.free.amax() || end.amax() < f32::MIN_POSITIVE as f64;
+    (!stopped).then_some(end)
 }
 
 /// The two terms of the change of kinetic energy that `impulses` give the
@@ -294,7 +318,7 @@ mod tests {
         let law = Vector6::new(0.0, 0.0, 300.0, 0.0, 0.0, 0.0);
         let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
         let dt = 1e-3;
-        let p = solve(&mobility, &feet, dt, 0, &mut |_, _| None).unwrap();
+        let p = solve(&mobility, &feet, dt, Rounds::Hull(0), &mut |_, _| None).unwrap();
         let end = free + mobility.response(0, &p);
         // Held: the body ends the step at rest (1e-12 m/s: the sweep's
         // stopping rule, 1e-12 of the impulses).
@@ -314,7 +338,7 @@ mod tests {
         let free = Vector6::new(0.0, 0.0, -1.0, 0.0, 0.0, 0.0);
         let law = Vector6::new(0.0, 0.0, 100.0, 0.0, 0.0, 0.0);
         let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
-        let p = solve(&mobility, &feet, dt, 0, &mut |_, _| None).unwrap();
+        let p = solve(&mobility, &feet, dt, Rounds::Hull(0), &mut |_, _| None).unwrap();
         for p in &p {
             assert_eq!(*p, law * dt);
         }
@@ -322,7 +346,7 @@ mod tests {
         // the body does not bounce (ends at rest, not moving up).
         let free = Vector6::new(0.0, 0.0, -0.01, 0.0, 0.0, 0.0);
         let feet = [Foot { link: 0, law, free }, Foot { link: 1, law, free }];
-        let p = solve(&mobility, &feet, dt, 0, &mut |_, _| None).unwrap();
+        let p = solve(&mobility, &feet, dt, Rounds::Hull(0), &mut |_, _| None).unwrap();
         let end = free + mobility.response(0, &p);
         assert!(end[2].abs() < 1e-12 && end.norm() < 1e-12, "{end}");
     }
@@ -363,14 +387,16 @@ mod tests {
                     free: free[1],
                 },
             ];
-            let p = solve(&mobility, &feet, dt, 0, &mut |_, _| None).unwrap();
+            let p = solve(&mobility, &feet, dt, Rounds::Hull(0), &mut |_, _| None).unwrap();
             let change = energy_change(&mobility, &feet, &p);
             assert!(change <= 1e-15, "case {case}: energy rose by {change}");
             // With the law asked again (a box-shaped medium of the law's
             // size), the impulses of least energy among the laws found.
             let force = law[0].amax().max(law[1].amax());
-            let asked =
-                solve(&mobility, &feet, dt, 3, &mut |_, t| Some(box_law(force, t))).unwrap();
+            let asked = solve(&mobility, &feet, dt, Rounds::Hull(3), &mut |_, t| {
+                Some(box_law(force, t))
+            })
+            .unwrap();
             let lower = energy_change(&mobility, &feet, &asked);
             assert!(
                 lower <= 1e-15,
@@ -402,7 +428,7 @@ mod tests {
             &mobility,
             &[Foot { link: 0, law, free }],
             1e-3,
-            0,
+            Rounds::Hull(0),
             &mut |_, _| None,
         )
         .unwrap();
@@ -438,13 +464,13 @@ mod tests {
         let dt = 1e-3;
         // The law taken at the free twist alone, (-1, -1) N s, scaled not to
         // reverse the motion along itself: it reverses y.
-        let p = solve(&mobility, &feet, dt, 0, &mut |_, _| None).unwrap();
+        let p = solve(&mobility, &feet, dt, Rounds::Hull(0), &mut |_, _| None).unwrap();
         let end = free + mobility.response(0, &p);
         assert!(end[1] < -0.4, "{end}");
         // Asked again at the end twist, the law gives (-1, +1) N s: the
         // combination of the two reaches the exact step.
         let mut asked = 0;
-        let p = solve(&mobility, &feet, dt, 2, &mut |_, twist| {
+        let p = solve(&mobility, &feet, dt, Rounds::Hull(2), &mut |_, twist| {
             asked += 1;
             Some(box_law(1000.0, twist))
         })
@@ -470,7 +496,7 @@ mod tests {
             &mobility,
             &[Foot { link: 0, law, free }],
             1e-3,
-            2,
+            Rounds::Hull(2),
             &mut |_, _| {
                 asked += 1;
                 None

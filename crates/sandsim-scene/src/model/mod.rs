@@ -63,7 +63,9 @@ pub struct Simulation {
     /// again at the twist the foot ends the step with, 0 to
     /// [`LEADING_ROUNDS_MAX`] (default [`LEADING_ROUNDS`]: the walk converges
     /// in the step; 0 takes the law once, first order in the step and about
-    /// twice as fast; `sandsim_rapier::GranularForces::set_leading_rounds`).
+    /// twice as fast; under RFT any other value asks until the law settles,
+    /// at most [`LEADING_ROUNDS_MAX`] times;
+    /// `sandsim_rapier::GranularForces::set_leading_rounds`).
     pub leading_rounds: u32,
 }
 
