@@ -91,14 +91,16 @@ pub struct Robot {
 pub enum Coupling {
     /// Each foot by itself, with its own mass and the constraint wrench of
     /// the last step. Robust; its error is first order in the time step with
-    /// a large constant (the hexapod's distance 11 % off at 1 ms).
+    /// a large constant (the hexapod's distance 11 % off at 1 ms). Two feet
+    /// that the sand holds at once with a servo pushing them apart can be
+    /// carried up by it (the burrower on RFT past its stall, docs/rft.md).
     #[default]
     Links,
     /// All feet of the robot together, each with the mobility the whole
     /// robot gives it (`sandsim_rapier::GranularForces::couple_multibody`,
     /// `docs/plugin.md`): with each foot's law asked again at its end-of-step
-    /// twist (`leading_rounds`), every figure of the hexapod and quadruped
-    /// worlds within tolerance at 1 ms (`docs/convergence/`).
+    /// twist (`leading_rounds`), every figure of the three robot worlds
+    /// within tolerance at 1 ms under either law (`docs/convergence/`).
     Multibody,
 }
 
