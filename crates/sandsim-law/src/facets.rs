@@ -66,6 +66,9 @@ pub(crate) struct Hot {
     /// The same runs' sums and bounds, for groups wholly submerged and wholly
     /// leading (summed in closed form) or wholly trailing (no force).
     pub sums: Vec<GroupSums>,
+    /// The same runs' moments for RFT's closed form (a body translating
+    /// straight down or up; `rft_sums`).
+    pub rft_sums: Vec<crate::rft_sums::RftGroupSums>,
     /// Bounding sphere `[x, y, z, r]` (m) of each pack's facets (as `groups`):
     /// a pack wholly above the surface is skipped.
     pub pack_spheres: Vec<[f64; 4]>,
@@ -344,6 +347,21 @@ impl FacetMesh {
         hot.sums = (0..hot.area.len())
             .step_by(GROUP)
             .map(|start| GroupSums::of(&hot, start..(start + GROUP).min(hot.area.len())))
+            .collect();
+        hot.rft_sums = (0..hot.area.len())
+            .step_by(GROUP)
+            .map(|start| {
+                crate::rft_sums::RftGroupSums::of((start..(start + GROUP).min(hot.area.len())).map(
+                    |i| {
+                        (
+                            hot.area[i],
+                            [hot.cx[i], hot.cy[i], hot.cz[i]],
+                            [hot.nx[i], hot.ny[i], hot.nz[i]],
+                            hot.j[i],
+                        )
+                    },
+                ))
+            })
             .collect();
         hot.packs = (0..hot.area.len())
             .step_by(PACK)

@@ -33,8 +33,9 @@ use nalgebra::Vector3;
 use crate::clip::clip_moments;
 use crate::facets::{FacetMesh, GroupSums, Pack, GROUP, PACK};
 use crate::frame::{madd, LaneFrame};
-use crate::rft::add_region;
+use crate::rft::{add_region, RftMode};
 use crate::rft_lanes::rft_pack;
+use crate::rft_sums::RftGroupSums;
 use crate::variant::{variant, Kernel, Variant};
 
 /// Sums produced by the lane loop (body frame, before the factor -K).
@@ -130,6 +131,8 @@ fn lanes<const FUSED: bool, const RFT: bool>(
     let mut tz = [0.0; PACK];
     let mut fast = [0.0; PACK];
     let mut sub = [0.0; PACK];
+    // RFT's closed form: the moments of the groups it sums.
+    let mut rft_moments = RftGroupSums::default();
     for (g, group) in packs.chunks(PACKS_PER_GROUP).enumerate() {
         let g = first + g;
         // A group of facets wholly above the surface adds exactly nothing.
@@ -140,6 +143,14 @@ fn lanes<const FUSED: bool, const RFT: bool>(
         }
         if use_sums && depth - gr >= 0.0 && whole_group::<FUSED>(&h.sums[g], f, &mut total) {
             continue;
+        }
+        // RFT's stress is a polynomial in the normal only for a body moving
+        // straight down or up (`rft_sums`).
+        if let (true, true, RftMode::Vertical { .. }) = (RFT, f.group_sums, &f.rft_mode) {
+            if depth - gr >= 0.0 && rft_whole_group::<FUSED>(g, h, f, &mut rft_moments, &mut total)
+            {
+                continue;
+            }
         }
         // Bit j of slow_bits[k]: facet j of pack k needs the slow path.
         let mut slow_bits = [0u8; PACKS_PER_GROUP];
@@ -210,7 +221,8 @@ fn lanes<const FUSED: bool, const RFT: bool>(
                 settle::<FUSED>(p, f, &zc, &ahead, (&mut ls, &mut one, &mut sub));
                 *bits = to_bits(&ls);
             }
-            if RFT && one.iter().any(|&o| o != 0.0) {
+            let any_fast = one.iter().any(|&o| o != 0.0);
+            if RFT && any_fast {
                 rft_pack::<FUSED>(
                     p,
                     f,
@@ -220,7 +232,7 @@ fn lanes<const FUSED: bool, const RFT: bool>(
                 for j in 0..PACK {
                     fast[j] += one[j];
                 }
-            } else if one.iter().any(|&o| o != 0.0) {
+            } else if any_fast {
                 let jm = &p.j;
                 for j in 0..PACK {
                     let (nx, ny, nz) = (nx[j], ny[j], nz[j]);
@@ -266,6 +278,9 @@ fn lanes<const FUSED: bool, const RFT: bool>(
         .zip([&fx, &fy, &fz, &tx, &ty, &tz, &fast, &sub])
     {
         *t += a.iter().sum::<f64>();
+    }
+    if let (true, RftMode::Vertical { k }) = (RFT, &f.rft_mode) {
+        rft_moments.add(k, f.u, f.h0, &mut total);
     }
     LaneSums {
         force: Vector3::new(total[0], total[1], total[2]),
@@ -365,18 +380,14 @@ fn settle<const FUSED: bool>(
 #[inline(always)]
 fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 10]) -> bool {
     let [ux, uy, uz] = f.u;
-    let dot = |a: &[f64; 3], b: &[f64; 3]| {
-        madd::<FUSED>(a[0], b[0], madd::<FUSED>(a[1], b[1], a[2] * b[2]))
-    };
-    let mid = dot(&s.n_mean, &f.v) + dot(&s.m_mean, &f.w);
-    let slack = madd::<FUSED>(s.n_spread, f.v_norm, (s.m_spread + s.radius_max) * f.w_norm);
-    if mid + slack <= f.thr {
-        total[7] += s.count; // wholly trailing: submerged, no force
-        total[8] += s.count;
-        return true;
-    }
-    if mid - slack <= f.thr {
-        return false;
+    match group_leads::<FUSED>(s, f) {
+        Some(false) => {
+            total[7] += s.count; // wholly trailing: submerged, no force
+            total[8] += s.count;
+            return true;
+        }
+        None => return false,
+        Some(true) => {}
     }
     let row = |p: &[f64; 9], a: usize| {
         madd::<FUSED>(
@@ -390,6 +401,52 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
         total[3 + a] += madd::<FUSED>(f.h0, s.am[a], -row(&s.amc, a));
     }
     total[6] += s.count;
+    total[7] += s.count;
+    total[8] += s.count;
+    true
+}
+
+/// Whether every facet of a group leads (`Some(true)`), none does
+/// (`Some(false)`), or the bounds cannot tell (`None`): the normal speed's
+/// mean over the group and a bound on its spread.
+#[inline(always)]
+fn group_leads<const FUSED: bool>(s: &GroupSums, f: &LaneFrame) -> Option<bool> {
+    let dot = |a: &[f64; 3], b: &[f64; 3]| {
+        madd::<FUSED>(a[0], b[0], madd::<FUSED>(a[1], b[1], a[2] * b[2]))
+    };
+    let mid = dot(&s.n_mean, &f.v) + dot(&s.m_mean, &f.w);
+    let slack = madd::<FUSED>(s.n_spread, f.v_norm, (s.m_spread + s.radius_max) * f.w_norm);
+    if mid + slack <= f.thr {
+        Some(false)
+    } else if mid - slack <= f.thr {
+        None
+    } else {
+        Some(true)
+    }
+}
+
+/// [`whole_group`] for RFT on a body moving straight down or up: group `g`
+/// of `h`, wholly submerged, has its moments added to `moments` (summed in
+/// closed form at the end) if it wholly leads, and is skipped if it wholly
+/// trails. Inlined into the lane loop, so that it is compiled with its
+/// target features.
+#[inline(always)]
+fn rft_whole_group<const FUSED: bool>(
+    g: usize,
+    h: &crate::facets::Hot,
+    f: &LaneFrame,
+    moments: &mut RftGroupSums,
+    total: &mut [f64; 10],
+) -> bool {
+    let s = &h.sums[g];
+    match group_leads::<FUSED>(s, f) {
+        None => return false,
+        Some(true) => {
+            moments.accumulate(&h.rft_sums[g]);
+            total[6] += s.count;
+        }
+        Some(false) => {}
+    }
     total[7] += s.count;
     total[8] += s.count;
     true
@@ -456,7 +513,14 @@ fn recheck<const RFT: bool>(
             clip_moments::<false>(&corners, &z, &s, p.area[j])
         };
         if RFT {
-            add_region(&f.rft, [f.u, f.v, f.w], [nx, ny, nz], (z_int, zr), total);
+            add_region(
+                &f.rft,
+                &f.rft_mode,
+                [f.u, f.v, f.w],
+                [nx, ny, nz],
+                (z_int, zr),
+                total,
+            );
             total[9] += 1.0;
             return;
         }
@@ -484,6 +548,7 @@ fn recheck<const RFT: bool>(
         if RFT {
             add_region(
                 &f.rft,
+                &f.rft_mode,
                 [f.u, f.v, f.w],
                 [nx, ny, nz],
                 (wgt, c * wgt - ju),

@@ -46,6 +46,7 @@ mod normal;
 mod options;
 pub mod rft;
 mod rft_lanes;
+mod rft_sums;
 mod tangential;
 mod variant;
 mod wrench;

@@ -148,6 +148,7 @@ fn normal_law_groups<const RFT: bool>(
             let f = lane_frame;
             add_region(
                 &f.rft,
+                &f.rft_mode,
                 [f.u, f.v, f.w],
                 [n.x, n.y, n.z],
                 (m.z, m.zr),

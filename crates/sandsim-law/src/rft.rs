@@ -224,6 +224,7 @@ pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f6
 #[inline]
 pub(crate) fn add_region(
     c: &RftCoefficients,
+    mode: &RftMode,
     [u, v, w]: [[f64; 3]; 3],
     n: [f64; 3],
     (z_int, zr): (f64, Vector3<f64>),
@@ -232,16 +233,27 @@ pub(crate) fn add_region(
     if z_int <= 0.0 || z_int.is_nan() {
         return;
     }
-    let x = zr / z_int;
-    let vel = [
-        v[0] + w[1] * x.z - w[2] * x.y,
-        v[1] + w[2] * x.x - w[0] * x.z,
-        v[2] + w[0] * x.y - w[1] * x.x,
-    ];
+    // A translating body's velocity is the same everywhere: its mode's
+    // stress needs no centroid (nor, straight down or up, a root).
+    let vel = match mode {
+        RftMode::General => {
+            let x = zr / z_int;
+            [
+                v[0] + w[1] * x.z - w[2] * x.y,
+                v[1] + w[2] * x.x - w[0] * x.z,
+                v[2] + w[0] * x.y - w[1] * x.x,
+            ]
+        }
+        _ => v,
+    };
     if n[0] * vel[0] + n[1] * vel[1] + n[2] * vel[2] <= 0.0 {
         return; // rounding at the leading line: a sliver
     }
-    let s = Vector3::from(stress_parts(c, n, vel, u));
+    let s = Vector3::from(match mode {
+        RftMode::General => stress_parts(c, n, vel, u),
+        RftMode::Plane { h, k } => stress_in_plane(k, n, *h, u),
+        RftMode::Vertical { k } => stress_vertical(k, n, u),
+    });
     let t = zr.cross(&s);
     for a in 0..3 {
         total[a] += z_int * s[a];
@@ -335,17 +347,18 @@ pub(crate) fn stress_in_plane(k: &PlaneTerms, n: [f64; 3], h: [f64; 3], u: [f64;
 
 /// [`stress_in_plane`] for a vertical motion, whose plane of motion holds
 /// `n`: `h = n_h / |n_h|`, so `h p sin 2b = -2 nz n_h / p` needs no root of
-/// `|n_h|` (and `k[3] = k[4] = 0` at `cos gamma = 0`).
+/// `|n_h|` (and `k[3] = k[4] = 0` at `cos gamma = 0`); `n` unit, so `p = 1`
+/// and there is no root at all.
 #[inline(always)]
 pub(crate) fn stress_vertical(k: &PlaneTerms, n: [f64; 3], u: [f64; 3]) -> [f64; 3] {
     let nz = n[0] * u[0] + n[1] * u[1] + n[2] * u[2];
     let nhv = [n[0] - u[0] * nz, n[1] - u[1] * nz, n[2] - u[2] * nz];
     let nh2 = nhv[0] * nhv[0] + nhv[1] * nhv[1] + nhv[2] * nhv[2];
-    let p2 = nh2 + nz * nz;
-    let inv_p = if p2 > 0.0 { 1.0 / p2.sqrt() } else { 0.0 };
-    let pz = k[0] * p2 * inv_p + k[1] * (nz * nz - nh2) * inv_p;
+    // The plane of motion holds the whole normal: p = |n| = 1 (the facets'
+    // normals are unit), and the stress is a polynomial in the normal.
+    let pz = k[0] + k[1] * (nz * nz - nh2);
     // h p alpha_x = h (k[5] p sin 2b) = n_h (-2 nz k[5] / p)
-    let hx = -2.0 * nz * k[5] * inv_p;
+    let hx = -2.0 * nz * k[5];
     [
         u[0] * pz - nhv[0] * hx,
         u[1] * pz - nhv[1] * hx,

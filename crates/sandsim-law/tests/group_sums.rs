@@ -1,8 +1,11 @@
 //! Summing a whole group of facets in closed form (groups wholly submerged and
 //! wholly leading or trailing) gives the wrench and the counters of visiting
-//! every facet, to rounding, in any pose and twist.
+//! every facet, to rounding, in any pose and twist (under RFT: for bodies
+//! moving straight down or up, the only motion its closed form covers).
 use nalgebra::{Isometry3, Vector3};
-use sandsim_law::{evaluate, evaluate_with, BodyState, EvalOptions, FacetMesh, Medium, TriMesh};
+use sandsim_law::{
+    evaluate, evaluate_with, BodyState, EvalOptions, FacetMesh, Law, Medium, MediumParams, TriMesh,
+};
 
 /// (name, mesh, size in m, extra depth of the body origin in m, least share
 /// of the facets that the states below sum by groups)
@@ -122,6 +125,55 @@ fn group_sums_equal_the_facet_by_facet_wrench() {
             );
             grouped += sums.stats.grouped_facets;
             visited += body.len();
+        }
+        assert!(
+            grouped as f64 >= share * visited as f64,
+            "{name}: only {grouped} of {visited} facets were summed by groups"
+        );
+    }
+}
+
+#[test]
+fn under_rft_group_sums_equal_the_facet_by_facet_wrench_straight_down_or_up() {
+    let medium = MediumParams {
+        law: Law::Rft,
+        ..MediumParams::default()
+    }
+    .validate()
+    .unwrap();
+    for (name, body, size, extra, share) in bodies() {
+        let (mut grouped, mut visited) = (0, 0);
+        // The states' poses, moving straight down and straight up.
+        for pose in states(size, extra).iter().map(|s| s.world_from_body) {
+            for vz in [-0.1, 0.07] {
+                let state = BodyState::translating(pose, Vector3::new(0.0, 0.0, vz));
+                let each = evaluate_with(&medium, &body, &state, &FACET_BY_FACET);
+                let sums = evaluate(&medium, &body, &state);
+                assert!(!sums.stats.rejected);
+                let stats = sandsim_law::EvalStats {
+                    grouped_facets: 0,
+                    ..sums.stats
+                };
+                assert_eq!(stats, each.stats, "{name}: {state:?}");
+                // As above: rounding relative to the terms summed. The
+                // fit's stress is at most 1.3 zeta per unit depth (|alpha|
+                // below 1.3 on the whole (beta, gamma) square), zeta here the
+                // normal law's pressure gradient (the default scale).
+                let deepest = -pose.translation.vector.z + body.reach();
+                let scale = 1.3 * medium.rft_zeta() * body.area() * deepest;
+                let df = (sums.wrench.force - each.wrench.force).norm();
+                let dt = (sums.wrench.torque - each.wrench.torque).norm();
+                assert!(
+                    df <= 1e-12 * scale,
+                    "{name}: force off by {df:e} of {scale:e}"
+                );
+                assert!(
+                    dt <= 1e-12 * scale * body.reach(),
+                    "{name}: torque off by {dt:e}"
+                );
+                grouped += sums.stats.grouped_facets;
+                visited += body.len();
+            }
         }
         assert!(
             grouped as f64 >= share * visited as f64,
