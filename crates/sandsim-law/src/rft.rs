@@ -188,32 +188,43 @@ pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f6
     // the normal is vertical too, alpha_x vanishes: no direction needed).
     let vertical = vh2 <= VERTICAL * VERTICAL * sp2;
     let (dir, d2) = if vertical { (nhv, nh2) } else { (vh, vh2) };
-    let d = d2.sqrt();
-    let inv_d = if d > 0.0 { 1.0 / d } else { 0.0 };
-    let h = [dir[0] * inv_d, dir[1] * inv_d, dir[2] * inv_d];
-    let speed = sp2.sqrt();
+    // With h = dir / d, n . h = a / d and p^2 = (n . h)^2 + nz^2 = q^2 / d^2:
+    // the three roots (d, the speed, q) and the divisions are independent
+    // of each other, so their latencies overlap instead of adding up.
+    let a = dot(n, dir);
+    let q2 = a * a + nz * nz * d2;
+    let (d, speed, q) = (d2.sqrt(), sp2.sqrt(), q2.sqrt());
     let moving = (speed > 0.0) & (speed < f64::INFINITY);
     let inv_speed = if moving { 1.0 / speed } else { 0.0 };
+    // Below f64's smallest normal number a reciprocal would overflow: such
+    // a d is taken as zero, such a p as no stress.
+    let flat = d2 < f64::MIN_POSITIVE;
+    let lateral = q2 < f64::MIN_POSITIVE;
+    let inv_d2 = if flat { 0.0 } else { 1.0 / d2 };
+    let inv_q2 = if lateral { 0.0 } else { 1.0 / q2 };
     let cg = if vertical { 0.0 } else { d * inv_speed };
     let sg = -vz * inv_speed;
-    // n_p = (n . h) h + nz u = p (sin b h - cos b u)
-    let nh = dot(n, h);
-    let p2 = nh * nh + nz * nz;
-    let p = p2.sqrt();
-    let inv_p2 = if (p2 > 0.0) & moving { 1.0 / p2 } else { 0.0 };
-    // cos 2b and sin 2b, with sin b = nh / p, cos b = -nz / p
-    let (c2b, s2b) = ((nz * nz - nh * nh) * inv_p2, -2.0 * nh * nz * inv_p2);
-    let (az, ax) = c.alphas(c2b, s2b, cg, sg);
-    // p is zero where inv_p2 is (a still or lateral element): no stress.
-    let (pz, px) = if inv_p2 > 0.0 {
-        (p * az, p * ax)
+    // Normal and motion both vertical (flat, d = 0): h is not needed,
+    // p = |nz| and b = 0 or pi.
+    // cos 2b and sin 2b, with sin b = (n . h) / p, cos b = -nz / p
+    let (c2b, s2b) = if flat {
+        (1.0, 0.0)
     } else {
-        (0.0, 0.0)
+        ((nz * nz * d2 - a * a) * inv_q2, -2.0 * a * nz * d * inv_q2)
+    };
+    let (az, ax) = c.alphas(c2b, s2b, cg, sg);
+    // p u alpha_z - p h alpha_x = (q / d) alpha_z u - (q / d^2) alpha_x dir;
+    // a still or lateral element (p = 0) feels nothing.
+    let leads = moving & if flat { nz != 0.0 } else { !lateral };
+    let (pz, pxd) = match (leads, flat) {
+        (false, _) => (0.0, 0.0),
+        (true, true) => (nz.abs() * az, 0.0),
+        (true, false) => (q * d * inv_d2 * az, q * inv_d2 * ax),
     };
     [
-        u[0] * pz - h[0] * px,
-        u[1] * pz - h[1] * px,
-        u[2] * pz - h[2] * px,
+        u[0] * pz - dir[0] * pxd,
+        u[1] * pz - dir[1] * pxd,
+        u[2] * pz - dir[2] * pxd,
     ]
 }
 
