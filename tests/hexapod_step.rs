@@ -60,7 +60,8 @@ fn on_rft_every_figure_of_the_hexapods_walk_at_one_ms_is_that_at_an_eighth() {
         // (docs/convergence/hexapod_rft): 45 of 45 within, the distance
         // -0.1 %; with the hull's rounds instead of the settling ones
         // (`couple/settle.rs`) 33 of 45, the distance -3.8 %. At 2 ms the
-        // sinkage (+8.8 %) and a foot's peak (+19 %) miss 5 %: not asserted.
+        // sinkage (+9.1 %), a foot's peak (+19 %) and a stride's impulse
+        // (+10.6 %) miss 5 %: not asserted.
         if !f.within[0] {
             misses.push(format!(
                 "{}: {} against {}",

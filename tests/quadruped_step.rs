@@ -69,9 +69,9 @@ fn the_quadrupeds_trot_at_one_ms_is_its_trot_at_an_eighth() {
 fn on_rft_the_quadrupeds_trot_at_one_ms_is_its_trot_at_an_eighth() {
     // The same tolerances at 1 ms. Measured against 1/16 ms
     // (docs/convergence/quadruped_rft): every figure within, the distance
-    // +1.5 % and the sinkage -1.2 %; with the hull's rounds instead of the
+    // +1.6 % and the sinkage -1.2 %; with the hull's rounds instead of the
     // settling ones (`couple/settle.rs`) +9.7 % and -9.2 %. At 2 ms RFT
-    // misses 5 % on four strides' impulses (up to 10.3 %): not asserted.
+    // misses 5 % on four strides' impulses (up to 10.4 %): not asserted.
     let misses = misses(Law::Rft, &[1e-3, 1.25e-4]);
     assert!(misses.is_empty(), "{misses:#?}");
 }
