@@ -90,40 +90,48 @@ const FACET_BY_FACET: EvalOptions = EvalOptions {
     parallel: true,
 };
 
+/// Evaluates `body` in `state` with and without the group sums and checks
+/// that they agree: the same counters, and the wrench to rounding of the
+/// terms summed, `stress` the largest stress per unit depth (Pa/m).
+/// Returns how many facets the groups summed.
+fn agree(name: &str, medium: &Medium, body: &FacetMesh, state: &BodyState, stress: f64) -> usize {
+    let each = evaluate_with(medium, body, state, &FACET_BY_FACET);
+    let sums = evaluate(medium, body, state);
+    assert_eq!(each.stats.grouped_facets, 0);
+    assert!(!sums.stats.rejected);
+    let stats = sandsim_law::EvalStats {
+        grouped_facets: 0,
+        ..sums.stats
+    };
+    assert_eq!(stats, each.stats, "{name}: {state:?}");
+    // A different order of summation: a few ulps per facet, on sums
+    // of up to 1e4 terms of one sign per face.
+    // Rounding is relative to the terms summed, not to the net force
+    // (which cancels to nothing for a box spun about a vertical
+    // axis): the whole surface at the deepest point's depth.
+    let deepest = -state.world_from_body.translation.vector.z + body.reach();
+    let scale = stress * body.area() * deepest;
+    let df = (sums.wrench.force - each.wrench.force).norm();
+    let dt = (sums.wrench.torque - each.wrench.torque).norm();
+    assert!(
+        df <= 1e-12 * scale,
+        "{name}: force off by {df:e} of {scale:e}"
+    );
+    // Torques about the origin: lever arms up to the reach.
+    assert!(
+        dt <= 1e-12 * scale * body.reach(),
+        "{name}: torque off by {dt:e}"
+    );
+    sums.stats.grouped_facets
+}
+
 #[test]
 fn group_sums_equal_the_facet_by_facet_wrench() {
     let medium = Medium::default();
     for (name, body, size, extra, share) in bodies() {
         let (mut grouped, mut visited) = (0, 0);
         for state in states(size, extra) {
-            let each = evaluate_with(&medium, &body, &state, &FACET_BY_FACET);
-            let sums = evaluate(&medium, &body, &state);
-            assert_eq!(each.stats.grouped_facets, 0);
-            assert!(!sums.stats.rejected);
-            let stats = sandsim_law::EvalStats {
-                grouped_facets: 0,
-                ..sums.stats
-            };
-            assert_eq!(stats, each.stats, "{name}: {state:?}");
-            // A different order of summation: a few ulps per facet, on sums
-            // of up to 1e4 terms of one sign per face.
-            // Rounding is relative to the terms summed, not to the net force
-            // (which cancels to nothing for a box spun about a vertical
-            // axis): the whole surface at the deepest point's depth.
-            let deepest = -state.world_from_body.translation.vector.z + body.reach();
-            let scale = medium.pressure_gradient() * body.area() * deepest;
-            let df = (sums.wrench.force - each.wrench.force).norm();
-            let dt = (sums.wrench.torque - each.wrench.torque).norm();
-            assert!(
-                df <= 1e-12 * scale,
-                "{name}: force off by {df:e} of {scale:e}"
-            );
-            // Torques about the origin: lever arms up to the reach.
-            assert!(
-                dt <= 1e-12 * scale * body.reach(),
-                "{name}: torque off by {dt:e}"
-            );
-            grouped += sums.stats.grouped_facets;
+            grouped += agree(name, &medium, &body, &state, medium.pressure_gradient());
             visited += body.len();
         }
         assert!(
@@ -141,37 +149,16 @@ fn under_rft_group_sums_equal_the_facet_by_facet_wrench_straight_down_or_up() {
     }
     .validate()
     .unwrap();
+    // The fit's stress is at most 1.3 zeta per unit depth (|alpha| below
+    // 1.3 on the whole (beta, gamma) square).
+    let stress = 1.3 * medium.rft_zeta();
     for (name, body, size, extra, share) in bodies() {
         let (mut grouped, mut visited) = (0, 0);
         // The states' poses, moving straight down and straight up.
         for pose in states(size, extra).iter().map(|s| s.world_from_body) {
             for vz in [-0.1, 0.07] {
                 let state = BodyState::translating(pose, Vector3::new(0.0, 0.0, vz));
-                let each = evaluate_with(&medium, &body, &state, &FACET_BY_FACET);
-                let sums = evaluate(&medium, &body, &state);
-                assert!(!sums.stats.rejected);
-                let stats = sandsim_law::EvalStats {
-                    grouped_facets: 0,
-                    ..sums.stats
-                };
-                assert_eq!(stats, each.stats, "{name}: {state:?}");
-                // As above: rounding relative to the terms summed. The
-                // fit's stress is at most 1.3 zeta per unit depth (|alpha|
-                // below 1.3 on the whole (beta, gamma) square), zeta here the
-                // normal law's pressure gradient (the default scale).
-                let deepest = -pose.translation.vector.z + body.reach();
-                let scale = 1.3 * medium.rft_zeta() * body.area() * deepest;
-                let df = (sums.wrench.force - each.wrench.force).norm();
-                let dt = (sums.wrench.torque - each.wrench.torque).norm();
-                assert!(
-                    df <= 1e-12 * scale,
-                    "{name}: force off by {df:e} of {scale:e}"
-                );
-                assert!(
-                    dt <= 1e-12 * scale * body.reach(),
-                    "{name}: torque off by {dt:e}"
-                );
-                grouped += sums.stats.grouped_facets;
+                grouped += agree(name, &medium, &body, &state, stress);
                 visited += body.len();
             }
         }
