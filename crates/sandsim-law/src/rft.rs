@@ -41,8 +41,9 @@
 //! region's stress at the velocity of its depth-weighted centroid
 //! `integral z r dA / integral z dA`, where the linear part of the stress's
 //! variation integrates to zero: an error second order in the facet's size.
-//! It runs through the normal law's lane loop (without its closed-form group
-//! sums, which hold for a stress linear in the normal only).
+//! It runs through the normal law's lane loop; its closed-form sums of
+//! whole groups hold only for a body moving straight down or up, where the
+//! stress is a polynomial in the normal (`rft_sums`).
 
 use nalgebra::Vector3;
 
@@ -167,14 +168,25 @@ fn stress_leading(
     v: &Vector3<f64>,
     up: &Vector3<f64>,
 ) -> Vector3<f64> {
+    // The law depends on the direction alone; `stress_parts` wants a
+    // moderate speed (its reciprocals of squares would overflow below about
+    // 1e-154 m/s).
+    let speed = v.norm();
+    if !(speed > 0.0 && speed < f64::INFINITY) {
+        return Vector3::zeros();
+    }
+    let v = v / speed;
     let s = stress_parts(c, [n.x, n.y, n.z], [v.x, v.y, v.z], [up.x, up.y, up.z]);
     Vector3::new(s[0], s[1], s[2])
 }
 
 /// The stress of the fit per unit depth and unit `zeta` on a leading element
 /// (outward unit normal `n`, velocity `v`, unit up `u`), without a branch,
-/// so that the lane loop vectorises it; every path of the kernel uses it.
-/// A zero or non-finite velocity gives a zero stress.
+/// so that the lane loop vectorises it; the kernel's rotating bodies and
+/// [`stress`] use it (translating ones take `stress_in_plane` or
+/// `stress_vertical`). A zero or non-finite velocity gives a zero stress. The
+/// speed must be moderate (the kernel's twists are normalised by their
+/// scale): below about 1e-154 m/s a horizontal motion is taken as vertical.
 #[inline(always)]
 pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f64; 3]) -> [f64; 3] {
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -197,7 +209,7 @@ pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f6
     let moving = (speed > 0.0) & (speed < f64::INFINITY);
     let inv_speed = if moving { 1.0 / speed } else { 0.0 };
     // Below f64's smallest normal number a reciprocal would overflow: such
-    // a d is taken as zero, such a p as no stress.
+    // a d^2 is taken as zero, such a q^2 (p^2 d^2) as no stress.
     let flat = d2 < f64::MIN_POSITIVE;
     let lateral = q2 < f64::MIN_POSITIVE;
     let inv_d2 = if flat { 0.0 } else { 1.0 / d2 };
@@ -221,11 +233,17 @@ pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f6
         (true, true) => (nz.abs() * az, 0.0),
         (true, false) => (q * d * inv_d2 * az, q * inv_d2 * ax),
     };
-    [
+    let s = [
         u[0] * pz - dir[0] * pxd,
         u[1] * pz - dir[1] * pxd,
         u[2] * pz - dir[2] * pxd,
-    ]
+    ];
+    // A non-finite velocity leaves `dir` non-finite: selected away.
+    if leads {
+        s
+    } else {
+        [0.0; 3]
+    }
 }
 
 /// Adds the stress of a region with `integral z dA = z_int` (m^3) and

@@ -22,8 +22,9 @@ pub(crate) enum Rounds {
     /// its hull (a law of maximum dissipation: the normal law).
     Hull(usize),
     /// Up to this many rounds, each moving every foot's law
-    /// [`RELAX`] of the way to the law at its end twist, stopping once no
-    /// foot's law moves by more than [`SETTLED`] of itself (RFT).
+    /// [`RELAX`] of the way to the law at its end twist, stopping once the
+    /// law at every foot's end twist is within [`SETTLED`] of the law it
+    /// has (RFT).
     Settle(usize),
 }
 
@@ -43,8 +44,10 @@ impl Rounds {
 /// three rounds at 0.7, 0.7 % at six rounds of one half (docs/rft.md).
 pub(crate) const RELAX: f64 = 0.5;
 
-/// A round's laws are settled once none moves by more than this fraction of
-/// its largest component. Measured on the quadruped world: 1e-2 moves its
+/// A round's laws are settled once, for every foot, the law at its end
+/// twist differs from the law it has by at most this fraction of that
+/// law's largest component (force and torque alike, N and N m: a robot
+/// foot's force is the larger). Measured on the quadruped world: 1e-2 moves its
 /// distance at 1/16 ms by 0.5 %, 1e-3 by under 0.1 % against rounds that
 /// never stop (docs/rft.md).
 pub(crate) const SETTLED: f64 = 1e-3;
@@ -52,7 +55,9 @@ pub(crate) const SETTLED: f64 = 1e-3;
 /// One settling round over the feet's `laws`: each foot for which
 /// `law_at_end(f)` gives the law at the twist it ends the step with (a foot
 /// not held that still moves) has its law moved [`RELAX`] of the way to it.
-/// Returns whether any law moved by more than [`SETTLED`] of itself.
+/// Returns whether any foot's law at its end twist was more than
+/// [`SETTLED`] from its law (the last round's move is then not swept when
+/// none was: it changes nothing that is used).
 pub(crate) fn relax(
     laws: &mut [Vector6<f64>],
     mut law_at_end: impl FnMut(usize) -> Option<Vector6<f64>>,

@@ -69,8 +69,9 @@ fn settling_finds_the_law_at_the_twist_the_link_ends_with() {
     eprintln!("exact {exact:?}; settled {e_settled:?} after {asked} rounds; once {e_once:?}; hull {e_hull:?}");
     // The law taken once (at the free twist) and the hull both miss the
     // exact step by over 0.05 m/s; six settling rounds come within
-    // 2e-3 m/s: the residual of six rounds at one half, the map's own
-    // contraction (about 0.3 a round here) and the relaxation together.
+    // 2e-3 m/s. Each round moves the law half-way, so the error halves a
+    // round at best (here 0.049, 0.015, 0.0067, 0.0033, 0.0016, 8.2e-4 m/s):
+    // 2e-3 is what six rounds reach, with a factor of 2.4 to spare.
     assert!((e_once - exact).norm() > 0.05, "{e_once:?}");
     assert!((e_hull - exact).norm() > 0.05, "{e_hull:?}");
     assert!((e_settled - exact).norm() < 2e-3, "{e_settled:?}");
@@ -78,7 +79,9 @@ fn settling_finds_the_law_at_the_twist_the_link_ends_with() {
     // ends with: the stiffness the settling rounds remove.
     let energy = |u: &Vector3<f64>| 0.5 * u.norm_squared();
     assert!(energy(&e_hull) < energy(&exact) - 1e-3);
-    assert!(asked <= 6);
+    // The settling rule (1e-3 of the law) did not stop it sooner: each round
+    // still moved the law by more than that.
+    assert_eq!(asked, 6);
 }
 
 #[test]
@@ -103,7 +106,10 @@ fn settling_never_adds_kinetic_energy_nor_reverses_the_link() {
     // Turns up to 80 degrees and laws from a tenth to a hundred times
     // what stops the link: the energy after the step never exceeds the
     // free motion's, and the link never ends moving against its free
-    // twist along it.
+    // twist along it (what the clamp and the final energy check hold,
+    // whatever law the rounds settle on). Where the link keeps moving, the
+    // rounds have settled: the impulse is the law at the end twist, to the
+    // relaxation's residual.
     let (mobility, feet, dt, _) = sliding();
     for turn_deg in [0.0, 20.0, 45.0, 80.0, -60.0] {
         for force in [200.0, 2e3, 2e4, 2e5] {
@@ -125,6 +131,15 @@ fn settling_never_adds_kinetic_energy_nor_reverses_the_link() {
                 "{turn_deg} deg, {force} N: {end}"
             );
             assert!(end.dot(&free) >= -1e-12, "{turn_deg} deg, {force} N: {end}");
+            // Moving on (the law too weak to stop it within the step): the
+            // impulse against the law at the end twist, within 2 % of the
+            // law's impulse (six halvings of a first gap of up to about half
+            // the law leave under 1 %).
+            if force * dt < 1.0 {
+                let at_end = turned_law(force, turn, &end) * dt;
+                let gap = (p[0] - at_end).norm() / at_end.norm();
+                assert!(gap < 0.02, "{turn_deg} deg, {force} N: {gap}");
+            }
         }
     }
 }
