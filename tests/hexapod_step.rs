@@ -2,7 +2,7 @@
 //! distance, work and sinkage are those of a 1/8 ms run (under RFT: every
 //! figure of `sandsim converge` at 1 ms), because each coupled foot's law is
 //! asked again at the twist it ends the step with.
-use sandsim_acceptance::robot_scene;
+use sandsim_acceptance::{outside_tolerance, robot_scene};
 use sandsim_law::Law;
 use sandsim_scene::convergence::study;
 use sandsim_scene::simulate;
@@ -50,25 +50,13 @@ fn on_rft_every_figure_of_the_hexapods_walk_at_one_ms_is_that_at_an_eighth() {
     let mut scene = robot_scene("hexapod", 1e-3, 5.0);
     scene.medium.law = Law::Rft;
     let study = study(&scene, &[1e-3, 1.25e-4], |_| {}).unwrap();
-    let mut misses = Vec::new();
-    for f in &study.figures {
-        // A NaN would pass the bound below.
-        assert!(f.values.iter().all(|v| v.is_finite()), "{}", f.name);
-        eprintln!("{}: {:.5?} {}", f.name, f.values, f.unit);
-        // The study's tolerances (2 %, 0.5 mm for lengths, 1 % of the
-        // weight for forces). Measured against 1/16 ms
-        // (docs/convergence/hexapod_rft): 45 of 45 within, the distance
-        // -0.1 %; with the hull's rounds instead of the settling ones
-        // (`couple/settle.rs`) 33 of 45, the distance -3.8 %. At 2 ms the
-        // sinkage (+9.1 %), a foot's peak (+19 %) and a stride's impulse
-        // (+10.6 %) miss 5 %: not asserted.
-        if !f.within[0] {
-            misses.push(format!(
-                "{}: {} against {}",
-                f.name, f.values[0], f.values[1]
-            ));
-        }
-    }
+    // The study's tolerances (2 %, 0.5 mm for lengths, 1 % of the weight
+    // for forces). Measured against 1/16 ms (docs/convergence/hexapod_rft):
+    // 45 of 45 within, the distance -0.1 %; with the hull's rounds instead
+    // of the settling ones (`couple/settle.rs`) 33 of 45, the distance
+    // -3.8 %. At 2 ms the sinkage (+9.1 %), a foot's peak (+19 %) and a
+    // stride's impulse (+10.6 %) miss 5 %: not asserted.
+    let misses = outside_tolerance(&study, 0);
     assert!(study.figures.len() >= 40, "{} figures", study.figures.len());
     assert!(misses.is_empty(), "{misses:#?}");
 }

@@ -4,7 +4,7 @@
 //! within its tolerance of a 1/8 ms run, under the paper's law and under
 //! RFT; under the paper's law at 2 ms within 5 % (or the tolerance's
 //! absolute bound) too.
-use sandsim_acceptance::robot_scene;
+use sandsim_acceptance::{outside_tolerance, robot_scene};
 use sandsim_law::Law;
 use sandsim_scene::convergence::study;
 
@@ -16,28 +16,10 @@ fn misses(law: Law, steps: &[f64]) -> Vec<String> {
     let mut scene = robot_scene("quadruped", 1e-3, 4.0);
     scene.medium.law = law;
     let study = study(&scene, steps, |_| {}).unwrap();
-    let (one_ms, finest) = (steps.len() - 2, steps.len() - 1);
-    let mut misses = Vec::new();
-    for f in &study.figures {
-        let best = f.values[finest];
-        // A NaN would pass the bounds below.
-        assert!(
-            f.values.iter().all(|v| v.is_finite()),
-            "{}: {:?}",
-            f.name,
-            f.values
-        );
-        eprintln!(
-            "{law:?} {}: {:.5?} against {best:.5} {}",
-            f.name, f.values, f.unit
-        );
-        if !f.within[one_ms] {
-            misses.push(format!(
-                "{} at 1 ms: {} against {best}",
-                f.name, f.values[one_ms]
-            ));
-        }
-        if steps.len() > 2 {
+    let mut misses = outside_tolerance(&study, steps.len() - 2);
+    if steps.len() > 2 {
+        for f in &study.figures {
+            let best = f.values[steps.len() - 1];
             let allowed_2ms = (0.05 * best.abs()).max(f.tolerance.absolute);
             if f.errors[0].abs() > allowed_2ms {
                 misses.push(format!(

@@ -72,3 +72,27 @@ pub fn trace_bits(sim: &mut sandsim_scene::Sim, steps: usize) -> Vec<u64> {
     }
     bits
 }
+
+/// The figures of a convergence `study` outside their tolerance at its
+/// step `rung` (coarsest first) against its finest step. Each figure is
+/// printed, and every value checked finite (a NaN would pass any bound).
+pub fn outside_tolerance(
+    study: &sandsim_scene::convergence::Convergence,
+    rung: usize,
+) -> Vec<String> {
+    let mut misses = Vec::new();
+    for f in &study.figures {
+        assert!(
+            f.values.iter().all(|v| v.is_finite()),
+            "{}: {:?}",
+            f.name,
+            f.values
+        );
+        eprintln!("{}: {:.5?} {}", f.name, f.values, f.unit);
+        if !f.within[rung] {
+            let best = f.values[f.values.len() - 1];
+            misses.push(format!("{}: {} against {best}", f.name, f.values[rung]));
+        }
+    }
+    misses
+}

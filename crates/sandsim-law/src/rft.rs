@@ -227,18 +227,18 @@ pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f6
     let (az, ax) = c.alphas(c2b, s2b, cg, sg);
     // p u alpha_z - p h alpha_x = (q / d) alpha_z u - (q / d^2) alpha_x dir;
     // a still or lateral element (p = 0) feels nothing.
-    let leads = moving & if flat { nz != 0.0 } else { !lateral };
-    let (pz, pxd) = match (leads, flat) {
-        (false, _) => (0.0, 0.0),
-        (true, true) => (nz.abs() * az, 0.0),
-        (true, false) => (q * d * inv_d2 * az, q * inv_d2 * ax),
+    let (pz, pxd) = if flat {
+        (nz.abs() * az, 0.0)
+    } else {
+        (q * d * inv_d2 * az, q * inv_d2 * ax)
     };
     let s = [
         u[0] * pz - dir[0] * pxd,
         u[1] * pz - dir[1] * pxd,
         u[2] * pz - dir[2] * pxd,
     ];
-    // A non-finite velocity leaves `dir` non-finite: selected away.
+    // Selected away, also where a non-finite velocity left `dir` non-finite.
+    let leads = moving & if flat { nz != 0.0 } else { !lateral };
     if leads {
         s
     } else {

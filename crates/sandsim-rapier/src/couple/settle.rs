@@ -38,10 +38,11 @@ impl Rounds {
 }
 
 /// The fraction of the way to the law at the end twist that a round moves a
-/// foot's law. Taken whole (1), a foot that the law nearly stops swings
-/// between two directions from round to round and the fixed point is not
-/// found: the hexapod's sinkage at 1 ms is 15 % off its 1/16 ms value with
-/// three rounds at 0.7, 0.7 % at six rounds of one half (docs/rft.md).
+/// foot's law. Moved far, a foot that the law nearly stops swings between
+/// two directions from round to round and the fixed point is not found:
+/// with three rounds the quadruped's sinkage at 1 ms is 24 % off its
+/// 1/16 ms value moved the whole way (1), the hexapod's 15 % at 0.7; at one
+/// half and six rounds 1.2 % and 0.5 % (docs/rft.md).
 pub(crate) const RELAX: f64 = 0.5;
 
 /// A round's laws are settled once, for every foot, the law at its end

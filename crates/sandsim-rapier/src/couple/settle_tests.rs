@@ -133,8 +133,9 @@ fn settling_never_adds_kinetic_energy_nor_reverses_the_link() {
             assert!(end.dot(&free) >= -1e-12, "{turn_deg} deg, {force} N: {end}");
             // Moving on (the law too weak to stop it within the step): the
             // impulse against the law at the end twist, within 2 % of the
-            // law's impulse (six halvings of a first gap of up to about half
-            // the law leave under 1 %).
+            // law's impulse. The law taken once is off by the turn of the
+            // direction within the step, up to 0.1 rad here (0.2 N s turned
+            // 80 degrees against 2 N s); six halvings leave 0.2 %.
             if force * dt < 1.0 {
                 let at_end = turned_law(force, turn, &end) * dt;
                 let gap = (p[0] - at_end).norm() / at_end.norm();

@@ -126,7 +126,9 @@ pub(crate) fn solve(
         let more = match rounds {
             Rounds::Hull(_) => grow(mobility, feet, dt, &impulses, &held, &mut hulls, law_at),
             Rounds::Settle(_) => relax(&mut laws, |f| {
-                let end = moving_end(mobility, &feet[f], &impulses).filter(|_| !held[f])?;
+                let end = (!held[f])
+                    .then(|| moving_end(mobility, &feet[f], &impulses))
+                    .flatten()?;
                 law_at(f, &end)
             }),
         };
