@@ -32,9 +32,10 @@ use nalgebra::Vector3;
 
 use crate::clip::clip_moments;
 use crate::facets::{FacetMesh, GroupSums, Pack, GROUP, PACK};
-use crate::frame::{madd, LaneFrame};
-use crate::rft::{add_region, RftMode};
-use crate::rft_lanes::rft_pack;
+use crate::fma::madd;
+use crate::frame::LaneFrame;
+use crate::rft::RftMode;
+use crate::rft_lanes::{region_sums, rft_pack, Regions};
 use crate::rft_sums::RftGroupSums;
 use crate::variant::{variant, Kernel, Variant};
 
@@ -133,6 +134,8 @@ fn lanes<const FUSED: bool, const RFT: bool>(
     let mut sub = [0.0; PACK];
     // RFT's closed form: the moments of the groups it sums.
     let mut rft_moments = RftGroupSums::default();
+    // RFT's regions from `recheck`, their stresses a pack at a time.
+    let mut regions = Regions::default();
     for (g, group) in packs.chunks(PACKS_PER_GROUP).enumerate() {
         let g = first + g;
         // A group of facets wholly above the surface adds exactly nothing.
@@ -145,10 +148,16 @@ fn lanes<const FUSED: bool, const RFT: bool>(
             continue;
         }
         // RFT's stress is a polynomial in the normal only for a body moving
-        // straight down or up (`rft_sums`).
-        if let (true, true, RftMode::Vertical { .. }) = (RFT, f.group_sums, &f.rft_mode) {
-            if depth - gr >= 0.0 && rft_whole_group::<FUSED>(g, h, f, &mut rft_moments, &mut total)
-            {
+        // straight down or up (`rft_sums`); in any motion a group that
+        // wholly trails adds nothing.
+        if RFT && f.group_sums && depth - gr >= 0.0 {
+            let summed = match f.rft_mode {
+                RftMode::Vertical { .. } => {
+                    rft_whole_group::<FUSED>(g, h, f, &mut rft_moments, &mut total)
+                }
+                _ => trailing_group::<FUSED>(&h.sums[g], f, &mut total),
+            };
+            if summed {
                 continue;
             }
         }
@@ -269,9 +278,23 @@ fn lanes<const FUSED: bool, const RFT: bool>(
                 let j = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 let i = (g * PACKS_PER_GROUP + k) * PACK + j;
-                recheck::<RFT>(facets, f, (i, p, j), &mut total, slow);
+                recheck::<RFT>(facets, f, (i, p, j), (&mut total, &mut regions), slow);
+                if RFT && regions.is_full() {
+                    region_sums::<FUSED>(
+                        &mut regions,
+                        f,
+                        [&mut fx, &mut fy, &mut fz, &mut tx, &mut ty, &mut tz],
+                    );
+                }
             }
         }
+    }
+    if RFT {
+        region_sums::<FUSED>(
+            &mut regions,
+            f,
+            [&mut fx, &mut fy, &mut fz, &mut tx, &mut ty, &mut tz],
+        );
     }
     for (t, a) in total
         .iter_mut()
@@ -452,6 +475,18 @@ fn rft_whole_group<const FUSED: bool>(
     true
 }
 
+/// A group wholly below the surface that, by the bounds on its normals,
+/// wholly trails: counted as submerged (and summed as a group), and true.
+#[inline(always)]
+fn trailing_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 10]) -> bool {
+    let trails = group_leads::<FUSED>(s, f) == Some(false);
+    if trails {
+        total[7] += s.count;
+        total[8] += s.count;
+    }
+    trails
+}
+
 /// A facet the lane test could not settle (its bounding sphere straddles the
 /// surface or the leading line): tested exactly at its corners (depth and
 /// normal speed are linear over it, so their extremes are at corners); what
@@ -467,7 +502,7 @@ fn recheck<const RFT: bool>(
     facets: &FacetMesh,
     f: &LaneFrame,
     (i, p, j): (usize, &Pack, usize),
-    total: &mut [f64; 10],
+    (total, regions): (&mut [f64; 10], &mut Regions),
     slow: &mut dyn FnMut(usize, &Pack, usize),
 ) {
     let [ux, uy, uz] = f.u;
@@ -513,14 +548,7 @@ fn recheck<const RFT: bool>(
             clip_moments::<false>(&corners, &z, &s, p.area[j])
         };
         if RFT {
-            add_region(
-                &f.rft,
-                &f.rft_mode,
-                [f.u, f.v, f.w],
-                [nx, ny, nz],
-                (z_int, zr),
-                total,
-            );
+            regions.push([nx, ny, nz], z_int, zr.into());
             total[9] += 1.0;
             return;
         }
@@ -546,14 +574,7 @@ fn recheck<const RFT: bool>(
             jxz * ux + jyz * uy + jzz * uz,
         );
         if RFT {
-            add_region(
-                &f.rft,
-                &f.rft_mode,
-                [f.u, f.v, f.w],
-                [nx, ny, nz],
-                (wgt, c * wgt - ju),
-                total,
-            );
+            regions.push([nx, ny, nz], wgt, (c * wgt - ju).into());
             total[6] += 1.0;
             return;
         }

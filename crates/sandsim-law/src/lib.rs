@@ -37,6 +37,7 @@ mod clip;
 mod drag;
 mod evaluate;
 mod facets;
+mod fma;
 mod frame;
 pub mod input;
 mod kernel;

@@ -47,6 +47,8 @@
 
 use nalgebra::Vector3;
 
+use crate::fma::madd;
+
 /// The coefficients of the Fourier fit of `alpha_z` and `alpha_x`
 /// (dimensionless; multiplied by `zeta`, N/m^3, they give stresses per unit
 /// depth).
@@ -118,14 +120,25 @@ impl RftCoefficients {
     }
 
     /// `(alpha_z, alpha_x)` from `cos 2b`, `sin 2b`, `cos g`, `sin g`: no
-    /// trigonometric call (the kernel's form).
+    /// trigonometric call (the kernel's form). With the angle sums expanded,
+    /// both are linear in `cos g` and `sin g`:
+    /// `alpha_z = A00 + A10 c2b + (B11 - B-11) s2b cg + (B01 + (B11 + B-11) c2b) sg`,
+    /// `alpha_x = D10 s2b + (C01 + (C11 + C-11) c2b) cg + (C-11 - C11) s2b sg`.
     #[inline(always)]
-    pub(crate) fn alphas(&self, c2b: f64, s2b: f64, cg: f64, sg: f64) -> (f64, f64) {
-        // sin(2b + g), sin(-2b + g), cos(2b + g), cos(-2b + g)
-        let (sp, sm) = (s2b * cg + c2b * sg, c2b * sg - s2b * cg);
-        let (cp, cm) = (c2b * cg - s2b * sg, c2b * cg + s2b * sg);
-        let az = self.a00 + self.a10 * c2b + self.b11 * sp + self.b01 * sg + self.b1m * sm;
-        let ax = self.c11 * cp + self.c01 * cg + self.c1m * cm + self.d10 * s2b;
+    pub(crate) fn alphas<const FUSED: bool>(
+        &self,
+        c2b: f64,
+        s2b: f64,
+        cg: f64,
+        sg: f64,
+    ) -> (f64, f64) {
+        let m = madd::<FUSED>;
+        let (bp, bm) = (self.b11 + self.b1m, self.b11 - self.b1m);
+        let (cp, cm) = (self.c11 + self.c1m, self.c1m - self.c11);
+        let az_g = m(bp, c2b, self.b01);
+        let az = m(az_g, sg, m(bm * s2b, cg, m(self.a10, c2b, self.a00)));
+        let ax_g = m(cp, c2b, self.c01);
+        let ax = m(ax_g, cg, m(cm * s2b, sg, self.d10 * s2b));
         (az, ax)
     }
 }
@@ -176,7 +189,7 @@ fn stress_leading(
         return Vector3::zeros();
     }
     let v = v / speed;
-    let s = stress_parts(c, [n.x, n.y, n.z], [v.x, v.y, v.z], [up.x, up.y, up.z]);
+    let s = stress_parts::<false>(c, [n.x, n.y, n.z], [v.x, v.y, v.z], [up.x, up.y, up.z]);
     Vector3::new(s[0], s[1], s[2])
 }
 
@@ -188,13 +201,23 @@ fn stress_leading(
 /// speed must be moderate (the kernel's twists are normalised by their
 /// scale): below about 1e-154 m/s a horizontal motion is taken as vertical.
 #[inline(always)]
-pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f64; 3]) -> [f64; 3] {
-    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+pub(crate) fn stress_parts<const FUSED: bool>(
+    c: &RftCoefficients,
+    n: [f64; 3],
+    v: [f64; 3],
+    u: [f64; 3],
+) -> [f64; 3] {
+    let m = madd::<FUSED>;
+    let dot = |a: [f64; 3], b: [f64; 3]| m(a[0], b[0], m(a[1], b[1], a[2] * b[2]));
+    // x - u (x . u): the part of x across the vertical.
+    let across =
+        |x: [f64; 3], xz: f64| [m(-u[0], xz, x[0]), m(-u[1], xz, x[1]), m(-u[2], xz, x[2])];
     let vz = dot(v, u);
-    let vh = [v[0] - u[0] * vz, v[1] - u[1] * vz, v[2] - u[2] * vz];
-    let (vh2, sp2) = (dot(vh, vh), dot(v, v));
+    let vh = across(v, vz);
+    let vh2 = dot(vh, vh);
+    let sp2 = m(vz, vz, vh2);
     let nz = dot(n, u);
-    let nhv = [n[0] - u[0] * nz, n[1] - u[1] * nz, n[2] - u[2] * nz];
+    let nhv = across(n, nz);
     let nh2 = dot(nhv, nhv);
     // Straight down or up: the plane of motion holds the normal (and when
     // the normal is vertical too, alpha_x vanishes: no direction needed).
@@ -204,7 +227,8 @@ pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f6
     // the three roots (d, the speed, q) and the divisions are independent
     // of each other, so their latencies overlap instead of adding up.
     let a = dot(n, dir);
-    let q2 = a * a + nz * nz * d2;
+    let zd = nz * nz * d2;
+    let q2 = m(a, a, zd);
     let (d, speed, q) = (d2.sqrt(), sp2.sqrt(), q2.sqrt());
     let moving = (speed > 0.0) & (speed < f64::INFINITY);
     let inv_speed = if moving { 1.0 / speed } else { 0.0 };
@@ -222,20 +246,21 @@ pub(crate) fn stress_parts(c: &RftCoefficients, n: [f64; 3], v: [f64; 3], u: [f6
     let (c2b, s2b) = if flat {
         (1.0, 0.0)
     } else {
-        ((nz * nz * d2 - a * a) * inv_q2, -2.0 * a * nz * d * inv_q2)
+        (m(-a, a, zd) * inv_q2, (-2.0 * a * nz) * (d * inv_q2))
     };
-    let (az, ax) = c.alphas(c2b, s2b, cg, sg);
+    let (az, ax) = c.alphas::<FUSED>(c2b, s2b, cg, sg);
     // p u alpha_z - p h alpha_x = (q / d) alpha_z u - (q / d^2) alpha_x dir;
     // a still or lateral element (p = 0) feels nothing.
+    let qd = q * inv_d2;
     let (pz, pxd) = if flat {
         (nz.abs() * az, 0.0)
     } else {
-        (q * d * inv_d2 * az, q * inv_d2 * ax)
+        (qd * d * az, qd * ax)
     };
     let s = [
-        u[0] * pz - dir[0] * pxd,
-        u[1] * pz - dir[1] * pxd,
-        u[2] * pz - dir[2] * pxd,
+        m(u[0], pz, -(dir[0] * pxd)),
+        m(u[1], pz, -(dir[1] * pxd)),
+        m(u[2], pz, -(dir[2] * pxd)),
     ];
     // Selected away, also where a non-finite velocity left `dir` non-finite.
     let leads = moving & if flat { nz != 0.0 } else { !lateral };
@@ -279,7 +304,7 @@ pub(crate) fn add_region(
         return; // rounding at the leading line: a sliver
     }
     let s = Vector3::from(match mode {
-        RftMode::General => stress_parts(c, n, vel, u),
+        RftMode::General => stress_parts::<false>(c, n, vel, u),
         RftMode::Plane { h, k } => stress_in_plane(k, n, *h, u),
         RftMode::Vertical { k } => stress_vertical(k, n, u),
     });

@@ -1,10 +1,118 @@
 //! The RFT law's part of the lane loop: the stress and its sums over the
-//! facets of one pack that are wholly submerged and leading, in the three
+//! facets of one pack that are wholly submerged and leading, and over the
+//! clipped regions `recheck` finds, a pack of them at a time, in the three
 //! modes of [`RftMode`] (each a branch-free loop the compiler vectorises).
 
 use crate::facets::{Pack, PACK};
-use crate::frame::{madd, LaneFrame};
+use crate::fma::madd;
+use crate::frame::LaneFrame;
 use crate::rft::{stress_in_plane, stress_parts, stress_vertical, PlaneTerms, RftMode};
+
+/// Up to [`PACK`] regions (a clipped facet's submerged, leading part, or a
+/// facet `recheck` found wholly submerged and leading) waiting for their
+/// stress: each with outward normal `n`, `integral z dA` (m^3) and
+/// `integral z r dA` (m^4). Their stresses are computed a pack at a time in
+/// the lane loop ([`region_sums`]), where the loop's target features apply:
+/// one at a time, the stress's roots and divisions were a third of the time
+/// of a robot walking on RFT.
+#[derive(Default)]
+pub(crate) struct Regions {
+    len: usize,
+    z: [f64; PACK],
+    zr: [[f64; PACK]; 3],
+    n: [[f64; PACK]; 3],
+}
+
+impl Regions {
+    /// Adds a region; the caller flushes a full pack ([`Regions::is_full`])
+    /// before the next.
+    #[inline(always)]
+    pub fn push(&mut self, n: [f64; 3], z_int: f64, zr: [f64; 3]) {
+        let j = self.len;
+        self.z[j] = z_int;
+        for a in 0..3 {
+            self.zr[a][j] = zr[a];
+            self.n[a][j] = n[a];
+        }
+        self.len += 1;
+    }
+
+    /// Whether a pack of regions waits.
+    #[inline(always)]
+    pub fn is_full(&self) -> bool {
+        self.len == PACK
+    }
+}
+
+/// Adds the regions' stresses, each taken at its depth-weighted centroid
+/// `zr / z` (`add_region`, but a pack at a time), to the lanes' sums, and
+/// empties `regions`. A region with no submerged depth, or whose centroid
+/// does not lead (rounding at the leading line: a sliver), adds nothing.
+#[inline(always)]
+pub(crate) fn region_sums<const FUSED: bool>(
+    regions: &mut Regions,
+    f: &LaneFrame,
+    sums: [&mut [f64; PACK]; 6],
+) {
+    match f.rft_mode {
+        RftMode::General => regions_in_mode::<FUSED, GENERAL>(regions, f, sums, [0.0; 3], [0.0; 6]),
+        RftMode::Plane { h, k } => regions_in_mode::<FUSED, PLANE>(regions, f, sums, h, k),
+        RftMode::Vertical { k } => {
+            regions_in_mode::<FUSED, VERTICAL>(regions, f, sums, [0.0; 3], k)
+        }
+    }
+    regions.len = 0;
+}
+
+/// [`region_sums`] in mode `MODE` (`h` and `k` those of [`RftMode`]).
+#[inline(always)]
+fn regions_in_mode<const FUSED: bool, const MODE: u8>(
+    r: &Regions,
+    f: &LaneFrame,
+    [fx, fy, fz, tx, ty, tz]: [&mut [f64; PACK]; 6],
+    h: [f64; 3],
+    k: PlaneTerms,
+) {
+    let [vx, vy, vz] = f.v;
+    let [wx, wy, wz] = f.w;
+    for j in 0..PACK {
+        let z = r.z[j];
+        let n = [r.n[0][j], r.n[1][j], r.n[2][j]];
+        // Lanes past the pack's regions are empty: no depth.
+        let some = (j < r.len) & (z > 0.0);
+        let (rx, ry, rz) = if some {
+            (r.zr[0][j], r.zr[1][j], r.zr[2][j])
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        let inv = if some { 1.0 / z } else { 0.0 };
+        // A translating body's velocity is the same everywhere.
+        let vel = if MODE == GENERAL {
+            let (px, py, pz) = (rx * inv, ry * inv, rz * inv);
+            [
+                madd::<FUSED>(wy, pz, vx - wz * py),
+                madd::<FUSED>(wz, px, vy - wx * pz),
+                madd::<FUSED>(wx, py, vz - wy * px),
+            ]
+        } else {
+            f.v
+        };
+        let ahead = madd::<FUSED>(n[0], vel[0], madd::<FUSED>(n[1], vel[1], n[2] * vel[2]));
+        let s = match MODE {
+            GENERAL => stress_parts::<FUSED>(&f.rft, n, vel, f.u),
+            PLANE => stress_in_plane(&k, n, h, f.u),
+            _ => stress_vertical(&k, n, f.u),
+        };
+        let [sx, sy, sz] = if some & (ahead > 0.0) { s } else { [0.0; 3] };
+        let z = if some { z } else { 0.0 };
+        fx[j] = madd::<FUSED>(z, sx, fx[j]);
+        fy[j] = madd::<FUSED>(z, sy, fy[j]);
+        fz[j] = madd::<FUSED>(z, sz, fz[j]);
+        tx[j] += madd::<FUSED>(ry, sz, -(rz * sy));
+        ty[j] += madd::<FUSED>(rz, sx, -(rx * sz));
+        tz[j] += madd::<FUSED>(rx, sy, -(ry * sx));
+    }
+}
 
 /// Adds `w s` to the force sums and `(c w - J u) x s` to the moment sums for
 /// the facets of `p` marked in `one` (`w = A z_c`, `z_c` their centroid
@@ -63,7 +171,7 @@ fn pack_sums<const FUSED: bool, const MODE: u8>(
                     madd::<FUSED>(wz, px, vy - wx * pz),
                     madd::<FUSED>(wx, py, vz - wy * px),
                 ];
-                stress_parts(&f.rft, n, vel, f.u)
+                stress_parts::<FUSED>(&f.rft, n, vel, f.u)
             }
             PLANE => stress_in_plane(&k, n, h, f.u),
             _ => stress_vertical(&k, n, f.u),
