@@ -1,8 +1,9 @@
 //! The hexapod's walk does not depend on the time step: at 2 and 1 ms its
 //! distance, work and sinkage are those of a 1/8 ms run (under RFT: every
-//! figure of `sandsim converge` at 1 ms), because each coupled foot's law is
-//! asked again at the twist it ends the step with.
-use sandsim_acceptance::{outside_tolerance, robot_scene};
+//! figure of `sandsim converge`, at 1 ms within its tolerance, at 2 ms
+//! within 5 %), because each coupled foot's law is asked again at the twist
+//! it ends the step with.
+use sandsim_acceptance::{outside_at_coarsest, outside_tolerance, robot_scene};
 use sandsim_law::Law;
 use sandsim_scene::convergence::study;
 use sandsim_scene::simulate;
@@ -46,17 +47,21 @@ fn the_hexapods_walk_at_two_and_one_ms_is_its_walk_at_an_eighth() {
 }
 
 #[test]
-fn on_rft_every_figure_of_the_hexapods_walk_at_one_ms_is_that_at_an_eighth() {
+fn on_rft_every_figure_of_the_hexapods_walk_at_two_and_one_ms_is_that_at_an_eighth() {
     let mut scene = robot_scene("hexapod", 1e-3, 5.0);
     scene.medium.law = Law::Rft;
-    let study = study(&scene, &[1e-3, 1.25e-4], |_| {}).unwrap();
-    // The study's tolerances (2 %, 0.5 mm for lengths, 1 % of the weight
-    // for forces). Measured against 1/16 ms (docs/convergence/hexapod_rft):
-    // 45 of 45 within, the distance -0.1 %; with the hull's rounds instead
-    // of the settling ones (`couple/settle.rs`) 33 of 45, the distance
-    // -3.8 %. At 2 ms the sinkage (+9.1 %), a foot's peak (+19 %) and a
-    // stride's impulse (+10.6 %) miss 5 %: not asserted.
-    let misses = outside_tolerance(&study, 0);
+    let study = study(&scene, &[2e-3, 1e-3, 1.25e-4], |_| {}).unwrap();
+    // The study's tolerances at 1 ms (2 %, 0.5 mm for lengths, 1 % of the
+    // weight for forces), 5 % or the same absolute bounds at 2 ms. Measured
+    // against 1/16 ms (docs/convergence/hexapod_rft): at 1 ms 45 of 45
+    // within, the distance -0.3 %, the sinkage +1.0 %; at 2 ms every figure
+    // within, the distance -0.7 %, the sinkage +2.6 %. With the hull's
+    // rounds instead of the settling ones (`couple/settle.rs`) 33 of 45
+    // within at 1 ms, the distance -3.8 %; with settling rounds that moved
+    // half-way every round from the free twist's law, the sinkage was
+    // +9.1 % and a foot's peak +19 % off at 2 ms.
+    let mut misses = outside_tolerance(&study, 1);
+    misses.extend(outside_at_coarsest(&study, 0.05));
     assert!(study.figures.len() >= 40, "{} figures", study.figures.len());
     assert!(misses.is_empty(), "{misses:#?}");
 }

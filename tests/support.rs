@@ -96,3 +96,26 @@ pub fn outside_tolerance(
     }
     misses
 }
+
+/// The figures of a convergence `study` whose error at its coarsest step
+/// exceeds `relative` of the finest step's value and the tolerance's
+/// absolute bound (the bound at 2 ms: 5 %).
+pub fn outside_at_coarsest(
+    study: &sandsim_scene::convergence::Convergence,
+    relative: f64,
+) -> Vec<String> {
+    study
+        .figures
+        .iter()
+        .filter_map(|f| {
+            let best = f.values[f.values.len() - 1];
+            let allowed = (relative * best.abs()).max(f.tolerance.absolute);
+            (f.errors[0].abs() > allowed).then(|| {
+                format!(
+                    "{} at the coarsest step: {} against {best}",
+                    f.name, f.values[0]
+                )
+            })
+        })
+        .collect()
+}

@@ -8,7 +8,7 @@ use rapier3d::prelude::{ColliderSet, MultibodyIndex, MultibodyJointSet, RigidBod
 use sandsim_law::{Law, Wrench};
 
 use crate::adapter::{isometry_from_rapier, vector_from_rapier, vector_to_rapier};
-use crate::couple::{halves, six, solve, Foot, JointSpace, Rounds, Servos};
+use crate::couple::{halves, six, solve_from, Foot, JointSpace, Rounds, Servos};
 use crate::evaluate::{BodyEvaluator, Share};
 use crate::handover::set_user_wrench;
 use crate::predict::{Before, Step, Twist};
@@ -35,6 +35,10 @@ pub(crate) struct Coupling {
     /// The links whose law was evaluated (or reused) this step: link index,
     /// the law's wrench about the centre of mass.
     feet: Vec<(usize, Wrench)>,
+    /// The laws the last step's rounds settled on, by group (RFT).
+    settled_before: Vec<(usize, Wrench)>,
+    /// The laws this step's rounds settled on, by group (RFT).
+    settled: Vec<(usize, Wrench)>,
 }
 
 impl Coupling {
@@ -165,6 +169,8 @@ impl Coupling {
                 groups: groups_of_links,
                 twists,
                 feet: Vec::new(),
+                settled_before: remembered.map(|m| m.settled.clone()).unwrap_or_default(),
+                settled: Vec::new(),
             });
         }
         couplings
@@ -216,6 +222,7 @@ impl GranularForces {
                 velocity: std::mem::take(&mut coupling.velocity),
                 impulse,
                 push: std::mem::take(&mut coupling.push),
+                settled: std::mem::take(&mut coupling.settled),
             })
         };
         if coupling.feet.is_empty() {
@@ -273,12 +280,49 @@ impl GranularForces {
             law.filter(Wrench::is_finite)
                 .map(|law| six(&law.force, &law.torque))
         };
-        let impulses = coupling
+        // Settling rounds start from the law each foot settled on in the
+        // last step (about its centre of mass now).
+        let starts: Vec<Option<Vector6<f64>>> = match rounds {
+            Rounds::Settle(_) => coupling
+                .feet
+                .iter()
+                .map(|(k, law)| {
+                    let g = coupling.groups[*k];
+                    let (_, before) = coupling.settled_before.iter().find(|(h, _)| *h == g)?;
+                    let w = before.about(law.point);
+                    Some(six(&w.force, &w.torque))
+                })
+                .collect(),
+            Rounds::Hull(_) => Vec::new(),
+        };
+        let solved = coupling
             .joints
             .as_ref()
             .and_then(|joints| joints.among(&links))
-            .and_then(|mobility| solve(&mobility, &feet, step.dt, rounds, &mut law_at));
+            .and_then(|mobility| {
+                solve_from(&mobility, &feet, &starts, step.dt, rounds, &mut law_at)
+            });
         self.stats.merge(&counted);
+        if let (Rounds::Settle(_), Some(solved)) = (rounds, &solved) {
+            coupling.settled = coupling
+                .feet
+                .iter()
+                .zip(&solved.laws)
+                .map(|((k, law), settled)| {
+                    let (force, torque) = halves(settled);
+                    let point = law.point;
+                    (
+                        coupling.groups[*k],
+                        Wrench {
+                            force,
+                            torque,
+                            point,
+                        },
+                    )
+                })
+                .collect();
+        }
+        let impulses = solved.map(|s| s.impulses);
         let feet_of_coupling = std::mem::take(&mut coupling.feet);
         for (i, (k, law)) in feet_of_coupling.iter().enumerate() {
             let group = &mut groups[coupling.groups[*k]];

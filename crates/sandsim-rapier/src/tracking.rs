@@ -114,7 +114,8 @@ impl GranularForces {
     /// maximum dissipation, any value but zero asks each foot's law again
     /// until it settles (the law at its end twist within 1e-3 of it), at most
     /// [`LEADING_ROUNDS_MAX`](crate::LEADING_ROUNDS_MAX) times, each round
-    /// moving it half of the way to the law at the foot's end twist
+    /// moving it part of the way to the law at the foot's end twist (half-way,
+    /// halved at each reversal), from the law it settled on in the last step
     /// (docs/rft.md).
     pub fn set_leading_rounds(&mut self, rounds: usize) {
         self.leading_rounds = rounds.min(crate::LEADING_ROUNDS_MAX);

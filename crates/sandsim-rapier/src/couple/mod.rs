@@ -30,7 +30,7 @@ mod settle;
 mod solve;
 pub(crate) use servo::Servos;
 pub(crate) use settle::Rounds;
-pub(crate) use solve::{solve, Foot};
+pub(crate) use solve::{solve_from, Foot};
 pub use solve::{LEADING_ROUNDS, LEADING_ROUNDS_MAX};
 
 /// The factor by which the mobility (and the velocity change the prediction

@@ -12,6 +12,22 @@
 //! first-order amount (the quadruped's distance +9.7 % and its sinkage -9.2 %
 //! at 1 ms, each halving with the step). Here the rounds look instead for
 //! the law's fixed point: the impulse `p = lambda law(u_end(p)) dt`.
+//!
+//! RFT's law jumps where a facet's motion turns from leading to trailing
+//! (a flat facet's at once), so the fixed point need not exist: a foot's law
+//! at its end twist may swing between two branches from round to round,
+//! and where the rounds stop then decides the answer. So each foot's move
+//! halves whenever it reverses: a law that varies smoothly settles as under
+//! a fixed half-way move (the error halving a round), one that jumps is
+//! bisected towards the point between its branches where the foot's end
+//! twist meets the jump. The rounds start from the law each foot settled on
+//! in the last step (its law at the free twist when it was not in the sand).
+//! Measured on the hexapod world on RFT at 1 ms (docs/rft.md), with 6, 12
+//! and 30 rounds at most: moved half-way each round from the free twist's
+//! law, it walked 1.7542, 1.7554 and 1.7564 m and its base sank 0.0193,
+//! 0.0175 and 0.0180 m; halving at reversals from the free twist's law,
+//! 1.7601, 1.7505 and 1.7486 m; halving from the last step's law (the
+//! rule), 1.7488, 1.7480 and 1.7476 m, sinking 0.0195, 0.0196, 0.0196 m.
 
 use nalgebra::Vector6;
 
@@ -21,10 +37,9 @@ pub(crate) enum Rounds {
     /// Up to this many rounds, each adding the law at a foot's end twist to
     /// its hull (a law of maximum dissipation: the normal law).
     Hull(usize),
-    /// Up to this many rounds, each moving every foot's law
-    /// [`RELAX`] of the way to the law at its end twist, stopping once the
-    /// law at every foot's end twist is within [`SETTLED`] of the law it
-    /// has (RFT).
+    /// Up to this many rounds, each moving every foot's law part of the way
+    /// to the law at its end twist ([`relax`]), stopping once the law at
+    /// every foot's end twist is within [`SETTLED`] of the law it has (RFT).
     Settle(usize),
 }
 
@@ -37,41 +52,65 @@ impl Rounds {
     }
 }
 
-/// The fraction of the way to the law at the end twist that a round moves a
-/// foot's law. Moved far, a foot that the law nearly stops swings between
-/// two directions from round to round and the fixed point is not found:
-/// with three rounds the quadruped's sinkage at 1 ms is 24 % off its
-/// 1/16 ms value moved the whole way (1), the hexapod's 15 % at 0.7; at one
-/// half and six rounds 1.2 % and 0.5 % (docs/rft.md).
-pub(crate) const RELAX: f64 = 0.5;
-
 /// A round's laws are settled once, for every foot, the law at its end
 /// twist differs from the law it has by at most this fraction of that
 /// law's largest component (force and torque alike, N and N m: a robot
-/// foot's force is the larger). Measured on the quadruped world: 1e-2 moves its
-/// distance at 1/16 ms by 0.5 %, 1e-3 by under 0.1 % against rounds that
-/// never stop (docs/rft.md).
+/// foot's force is the larger). Most of the hexapod's solves on RFT reach
+/// the cap of rounds instead: their laws swing between branches.
 pub(crate) const SETTLED: f64 = 1e-3;
+
+/// The fraction of the way to the law at its end twist that a foot's
+/// first round moves its law: half-way. Moved further, a foot that the law
+/// nearly stops swings between two directions; with three rounds moved the
+/// whole way the quadruped's sinkage at 1 ms was 24 % off its 1/16 ms value
+/// (0.7 of the way: the hexapod's 15 %; docs/rft.md).
+const FIRST_MOVE: f64 = 0.5;
+
+/// How far a foot's law moves in the next round, and its last move.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Move {
+    /// The fraction of the way to the law at the end twist.
+    fraction: f64,
+    /// The last move, N and N m (zero before the first).
+    last: Vector6<f64>,
+}
+
+impl Default for Move {
+    fn default() -> Move {
+        Move {
+            fraction: FIRST_MOVE,
+            last: Vector6::zeros(),
+        }
+    }
+}
 
 /// One settling round over the feet's `laws`: each foot for which
 /// `law_at_end(f)` gives the law at the twist it ends the step with (a foot
-/// not held that still moves) has its law moved [`RELAX`] of the way to it.
-/// Returns whether any foot's law at its end twist was more than
-/// [`SETTLED`] from its law (the last round's move is then not swept when
-/// none was: it changes nothing that is used).
+/// not held that still moves) has its law moved its [`Move`]'s fraction of
+/// the way to it, the fraction halved first if this move reverses the last
+/// (their dot product is negative). Returns whether any foot's law at its
+/// end twist was more than [`SETTLED`] from its law (the last round's move
+/// is then not swept when none was: it changes nothing that is used).
 pub(crate) fn relax(
     laws: &mut [Vector6<f64>],
+    moves: &mut [Move],
     mut law_at_end: impl FnMut(usize) -> Option<Vector6<f64>>,
 ) -> bool {
     let mut moved = false;
-    for (f, current) in laws.iter_mut().enumerate() {
+    for (f, (current, mv)) in laws.iter_mut().zip(moves.iter_mut()).enumerate() {
         let Some(law) = law_at_end(f).filter(|l| l.iter().all(|x| x.is_finite())) else {
             continue;
         };
-        if (law - *current).amax() > SETTLED * current.amax() {
+        let step = law - *current;
+        if step.amax() > SETTLED * current.amax() {
             moved = true;
         }
-        *current = *current * (1.0 - RELAX) + law * RELAX;
+        if step.dot(&mv.last) < 0.0 {
+            mv.fraction *= 0.5;
+        }
+        let change = step * mv.fraction;
+        *current += change;
+        mv.last = change;
     }
     moved
 }

@@ -69,9 +69,10 @@ fn settling_finds_the_law_at_the_twist_the_link_ends_with() {
     eprintln!("exact {exact:?}; settled {e_settled:?} after {asked} rounds; once {e_once:?}; hull {e_hull:?}");
     // The law taken once (at the free twist) and the hull both miss the
     // exact step by over 0.05 m/s; six settling rounds come within
-    // 2e-3 m/s. Each round moves the law half-way, so the error halves a
-    // round at best (here 0.049, 0.015, 0.0067, 0.0033, 0.0016, 8.2e-4 m/s):
-    // 2e-3 is what six rounds reach, with a factor of 2.4 to spare.
+    // 2e-3 m/s. Each round moves the law half-way (the moves never
+    // reverse here), so the error halves a round at best (here 0.049,
+    // 0.015, 0.0067, 0.0033, 0.0016, 8.2e-4 m/s): 2e-3 is what six rounds
+    // reach, with a factor of 2.4 to spare.
     assert!((e_once - exact).norm() > 0.05, "{e_once:?}");
     assert!((e_hull - exact).norm() > 0.05, "{e_hull:?}");
     assert!((e_settled - exact).norm() < 2e-3, "{e_settled:?}");
@@ -143,4 +144,54 @@ fn settling_never_adds_kinetic_energy_nor_reverses_the_link() {
             }
         }
     }
+}
+
+/// A medium whose side force jumps with the sign of the link's sideways
+/// motion (a flat facet's force as its motion crosses its plane): `push`
+/// (N) against x and `side` (N) against the sign of the y motion.
+fn switching_law(push: f64, side: f64, twist: &Vector6<f64>) -> Vector6<f64> {
+    let y = if twist[1] > 0.0 {
+        -side
+    } else if twist[1] < 0.0 {
+        side
+    } else {
+        0.0
+    };
+    Vector6::new(-push, y, 0.0, 0.0, 0.0, 0.0)
+}
+
+#[test]
+fn a_law_that_switches_settles_between_its_branches() {
+    // The 1 kg link sliding at 2 m/s with 0.3 m/s sideways over 1 ms;
+    // the side force (1 kN, 1 N s a step) could stop the sideways motion
+    // three times over. Without a fixed point the law at the end twist
+    // swings between its branches; the exact step slides, ending with no
+    // sideways motion (the side impulse -0.3 N s, between the branches).
+    let (mobility, _, dt, _) = sliding();
+    let free = Vector6::new(2.0, 0.3, 0.0, 0.0, 0.0, 0.0);
+    let law = |t: &Vector6<f64>| switching_law(500.0, 1e3, t);
+    let foot = [Foot {
+        link: 0,
+        law: law(&free),
+        free,
+    }];
+    let side_after = |rounds: usize| {
+        let p = solve(&mobility, &foot, dt, Rounds::Settle(rounds), &mut |_, t| {
+            Some(law(t))
+        })
+        .unwrap();
+        (free + mobility.response(0, &p))[1]
+    };
+    let once = side_after(0);
+    let (six, thirty) = (side_after(6), side_after(30));
+    eprintln!("sideways end speed: once {once}, 6 rounds {six}, 30 rounds {thirty}");
+    // Taken once, the side force reverses the sideways motion (-0.7 m/s).
+    assert!(once.abs() > 0.5, "{once}");
+    // The moves halve at each reversal, a bisection of the side impulse
+    // between the branches (2 N s apart): six rounds leave 0.037 m/s
+    // (moved half-way every round, 0.044 m/s, and still 0.033 after 30
+    // rounds: it never settles), 30 rounds 3e-7 m/s. The bounds: what
+    // each reaches, with a factor of 1.4 and 30 to spare.
+    assert!(six.abs() < 0.05, "{six}");
+    assert!(thirty.abs() < 1e-5, "{thirty}");
 }

@@ -5,7 +5,7 @@
 use nalgebra::{Matrix6, Vector6};
 
 use super::hull::{Hull, MAX_POINTS};
-use super::settle::{relax, Rounds};
+use super::settle::{relax, Move, Rounds};
 use super::Mobility;
 
 /// The law of foot `i` (N, N m about its link's centre of mass) for its link
@@ -64,6 +64,7 @@ pub(crate) struct Foot {
 /// (RFT), each round moves every foot's law towards the law at its end
 /// twist instead ([`Rounds::Settle`], `settle`). `law_at` may return `None`
 /// (the foot keeps what it has).
+#[cfg(test)]
 pub(crate) fn solve(
     mobility: &Mobility,
     feet: &[Foot],
@@ -71,9 +72,34 @@ pub(crate) fn solve(
     rounds: Rounds,
     law_at: &mut LawAt,
 ) -> Option<Vec<Vector6<f64>>> {
+    solve_from(mobility, feet, &[], dt, rounds, law_at).map(|s| s.impulses)
+}
+
+/// What [`solve_from`] found.
+pub(crate) struct Solved {
+    /// Per link of the mobility, N s and N m s about its centre of mass.
+    pub impulses: Vec<Vector6<f64>>,
+    /// Per foot, the law its sweeps used last (N, N m about its centre of
+    /// mass): under [`Rounds::Settle`] the law its rounds settled on.
+    pub laws: Vec<Vector6<f64>>,
+}
+
+/// [`solve`], with the laws each foot's settling rounds start from:
+/// `starts[f]` for foot `f` if given (the law it settled on in the last
+/// step), else its law at the free twist. Only [`Rounds::Settle`] uses
+/// `starts` (an empty slice: none).
+pub(crate) fn solve_from(
+    mobility: &Mobility,
+    feet: &[Foot],
+    starts: &[Option<Vector6<f64>>],
+    dt: f64,
+    rounds: Rounds,
+    law_at: &mut LawAt,
+) -> Option<Solved> {
     let mut impulses = vec![Vector6::zeros(); mobility.len()];
     if feet.is_empty() || dt <= 0.0 {
-        return Some(impulses);
+        let laws = feet.iter().map(|f| f.law).collect();
+        return Some(Solved { impulses, laws });
     }
     let masses: Vec<Matrix6<f64>> = feet
         .iter()
@@ -84,9 +110,18 @@ pub(crate) fn solve(
     let mut hulls: Vec<Option<Hull>> = feet.iter().map(|_| None).collect();
     let mut held = vec![false; feet.len()];
     // Per foot: the law its sweeps use (the first law, but under
-    // `Rounds::Settle`).
-    let mut laws: Vec<Vector6<f64>> = feet.iter().map(|f| f.law).collect();
+    // `Rounds::Settle`, which starts from `starts` where given).
+    let settling = matches!(rounds, Rounds::Settle(_));
+    let mut laws: Vec<Vector6<f64>> = feet
+        .iter()
+        .enumerate()
+        .map(|(f, foot)| match starts.get(f) {
+            Some(Some(start)) if settling => *start,
+            _ => foot.law,
+        })
+        .collect();
     let count = rounds.count();
+    let mut moves = vec![Move::default(); feet.len()];
     for round in 0..=count {
         let (sweeps, tolerance) = if round == 0 {
             (SWEEPS, 1e-12)
@@ -125,7 +160,7 @@ pub(crate) fn solve(
         }
         let more = match rounds {
             Rounds::Hull(_) => grow(mobility, feet, dt, &impulses, &held, &mut hulls, law_at),
-            Rounds::Settle(_) => relax(&mut laws, |f| {
+            Rounds::Settle(_) => relax(&mut laws, &mut moves, |f| {
                 let end = (!held[f])
                     .then(|| moving_end(mobility, &feet[f], &impulses))
                     .flatten()?;
@@ -154,7 +189,7 @@ pub(crate) fn solve(
     impulses
         .iter()
         .all(|p| p.iter().all(|x| x.is_finite()))
-        .then_some(impulses)
+        .then_some(Solved { impulses, laws })
 }
 
 /// One round's new laws: every foot not held, at the twist it ends the step
