@@ -39,7 +39,8 @@ fn the_quadrupeds_trot_at_two_and_one_ms_is_its_trot_at_an_eighth() {
 fn on_rft_the_quadrupeds_trot_at_two_and_one_ms_is_its_trot_at_a_sixteenth() {
     // The same tolerances, against 1/16 ms as the issue asks: at 2 ms the
     // right front foot's first stride impulse is -4.9 % off its 1/16 ms
-    // value, -5.2 % off the 1/8 ms one (docs/convergence/quadruped_rft).
+    // value (0.99 of its bound: the narrowest margin of the three worlds),
+    // -5.2 % off the 1/8 ms one (docs/convergence/quadruped_rft).
     // Measured: at 1 ms every figure within, the distance +1.4 % and the
     // sinkage -1.2 %; at 2 ms every figure within 5 % or its absolute
     // bound, the distance +2.6 % and the sinkage -3.0 %. Before the

@@ -246,7 +246,7 @@ pub(crate) fn stress_parts<const FUSED: bool>(
     let (c2b, s2b) = if flat {
         (1.0, 0.0)
     } else {
-        (m(-a, a, zd) * inv_q2, (-2.0 * a * nz) * (d * inv_q2))
+        (m(-a, a, zd) * inv_q2, (-2.0 * a * nz * d) * inv_q2)
     };
     let (az, ax) = c.alphas::<FUSED>(c2b, s2b, cg, sg);
     // p u alpha_z - p h alpha_x = (q / d) alpha_z u - (q / d^2) alpha_x dir;

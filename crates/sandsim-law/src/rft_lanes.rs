@@ -13,8 +13,8 @@ use crate::rft::{stress_in_plane, stress_parts, stress_vertical, PlaneTerms, Rft
 /// stress: each with outward normal `n`, `integral z dA` (m^3) and
 /// `integral z r dA` (m^4). Their stresses are computed a pack at a time in
 /// the lane loop ([`region_sums`]), where the loop's target features apply:
-/// one at a time, the stress's roots and divisions were a third of the time
-/// of a robot walking on RFT.
+/// one at a time (scalar code, without the loop's vector width and fused
+/// multiply-adds), they took 29 % of a robot's time walking on RFT.
 #[derive(Default)]
 pub(crate) struct Regions {
     len: usize,
@@ -69,7 +69,7 @@ pub(crate) fn region_sums<const FUSED: bool>(
 fn regions_in_mode<const FUSED: bool, const MODE: u8>(
     r: &Regions,
     f: &LaneFrame,
-    [fx, fy, fz, tx, ty, tz]: [&mut [f64; PACK]; 6],
+    mut sums: [&mut [f64; PACK]; 6],
     h: [f64; 3],
     k: PlaneTerms,
 ) {
@@ -105,12 +105,7 @@ fn regions_in_mode<const FUSED: bool, const MODE: u8>(
         };
         let [sx, sy, sz] = if some & (ahead > 0.0) { s } else { [0.0; 3] };
         let z = if some { z } else { 0.0 };
-        fx[j] = madd::<FUSED>(z, sx, fx[j]);
-        fy[j] = madd::<FUSED>(z, sy, fy[j]);
-        fz[j] = madd::<FUSED>(z, sz, fz[j]);
-        tx[j] += madd::<FUSED>(ry, sz, -(rz * sy));
-        ty[j] += madd::<FUSED>(rz, sx, -(rx * sz));
-        tz[j] += madd::<FUSED>(rx, sy, -(ry * sx));
+        add_to_lane::<FUSED>(&mut sums, j, z, [sx, sy, sz], [rx, ry, rz]);
     }
 }
 
@@ -143,7 +138,7 @@ fn pack_sums<const FUSED: bool, const MODE: u8>(
     p: &Pack,
     f: &LaneFrame,
     (zc, one): (&[f64; PACK], &[f64; PACK]),
-    [fx, fy, fz, tx, ty, tz]: [&mut [f64; PACK]; 6],
+    mut sums: [&mut [f64; PACK]; 6],
     h: [f64; 3],
     k: PlaneTerms,
 ) {
@@ -183,11 +178,26 @@ fn pack_sums<const FUSED: bool, const MODE: u8>(
             madd::<FUSED>(cy, wgt, -(juy * one[j])),
             madd::<FUSED>(cz, wgt, -(juz * one[j])),
         );
-        fx[j] = madd::<FUSED>(wgt, sx, fx[j]);
-        fy[j] = madd::<FUSED>(wgt, sy, fy[j]);
-        fz[j] = madd::<FUSED>(wgt, sz, fz[j]);
-        tx[j] += madd::<FUSED>(ry, sz, -(rz * sy));
-        ty[j] += madd::<FUSED>(rz, sx, -(rx * sz));
-        tz[j] += madd::<FUSED>(rx, sy, -(ry * sx));
+        add_to_lane::<FUSED>(&mut sums, j, wgt, [sx, sy, sz], [rx, ry, rz]);
     }
+}
+
+/// Adds the force `w s` and the moment `r x s` (`r = integral z r dA`) of
+/// one facet or region to lane `j` of the lane loop's sums (force, then
+/// moment).
+#[inline(always)]
+fn add_to_lane<const FUSED: bool>(
+    sums: &mut [&mut [f64; PACK]; 6],
+    j: usize,
+    w: f64,
+    [sx, sy, sz]: [f64; 3],
+    [rx, ry, rz]: [f64; 3],
+) {
+    let [fx, fy, fz, tx, ty, tz] = sums;
+    fx[j] = madd::<FUSED>(w, sx, fx[j]);
+    fy[j] = madd::<FUSED>(w, sy, fy[j]);
+    fz[j] = madd::<FUSED>(w, sz, fz[j]);
+    tx[j] += madd::<FUSED>(ry, sz, -(rz * sy));
+    ty[j] += madd::<FUSED>(rz, sx, -(rx * sz));
+    tz[j] += madd::<FUSED>(rx, sy, -(ry * sx));
 }

@@ -141,17 +141,23 @@ fn group_sums_equal_the_facet_by_facet_wrench() {
     }
 }
 
-#[test]
-fn under_rft_group_sums_equal_the_facet_by_facet_wrench_straight_down_or_up() {
+/// The default medium under RFT, and the largest stress of its fit per unit
+/// depth: at most 1.3 zeta (|alpha| below 1.3 on the whole (beta, gamma)
+/// square), Pa/m.
+fn rft_medium() -> (Medium, f64) {
     let medium = MediumParams {
         law: Law::Rft,
         ..MediumParams::default()
     }
     .validate()
     .unwrap();
-    // The fit's stress is at most 1.3 zeta per unit depth (|alpha| below
-    // 1.3 on the whole (beta, gamma) square).
     let stress = 1.3 * medium.rft_zeta();
+    (medium, stress)
+}
+
+#[test]
+fn under_rft_group_sums_equal_the_facet_by_facet_wrench_straight_down_or_up() {
+    let (medium, stress) = rft_medium();
     for (name, body, size, extra, share) in bodies() {
         let (mut grouped, mut visited) = (0, 0);
         // The states' poses, moving straight down and straight up.
@@ -167,4 +173,26 @@ fn under_rft_group_sums_equal_the_facet_by_facet_wrench_straight_down_or_up() {
             "{name}: only {grouped} of {visited} facets were summed by groups"
         );
     }
+}
+
+#[test]
+fn under_rft_in_any_motion_the_groups_skipped_as_trailing_change_nothing() {
+    // Sideways and turning, RFT has no closed form for a group, but a
+    // group wholly submerged whose bounds say that it wholly trails adds
+    // nothing and is skipped: the same counters and wrench as facet by
+    // facet, with some groups skipped.
+    let (medium, stress) = rft_medium();
+    let mut skipped = 0;
+    for (name, body, size, extra, _) in bodies() {
+        for state in states(size, extra) {
+            let vertical = state.angular_velocity == Vector3::zeros()
+                && state.linear_velocity.xy() == nalgebra::Vector2::zeros();
+            let grouped = agree(name, &medium, &body, &state, stress);
+            if !vertical {
+                eprintln!("{name}: {grouped} facets skipped");
+                skipped += grouped;
+            }
+        }
+    }
+    assert!(skipped > 0, "no group skipped");
 }

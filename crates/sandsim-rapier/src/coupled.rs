@@ -35,10 +35,11 @@ pub(crate) struct Coupling {
     /// The links whose law was evaluated (or reused) this step: link index,
     /// the law's wrench about the centre of mass.
     feet: Vec<(usize, Wrench)>,
-    /// The laws the last step's rounds settled on, by group (RFT).
-    settled_before: Vec<(usize, Wrench)>,
-    /// The laws this step's rounds settled on, by group (RFT).
-    settled: Vec<(usize, Wrench)>,
+    /// The laws the last step's rounds settled on, by group (RFT; in the
+    /// link's frame, torque about its centre of mass).
+    settled_before: Vec<(usize, Vector6<f64>)>,
+    /// The laws this step's rounds settled on, likewise.
+    settled: Vec<(usize, Vector6<f64>)>,
 }
 
 impl Coupling {
@@ -281,16 +282,22 @@ impl GranularForces {
                 .map(|law| six(&law.force, &law.torque))
         };
         // Settling rounds start from the law each foot settled on in the
-        // last step (about its centre of mass now).
+        // last step, kept in its link's frame: the sand's stresses move
+        // and turn with the foot.
+        let link_rotation = |g: usize| {
+            let body = bodies.get(groups[g].body)?;
+            Some(isometry_from_rapier(body.position()).rotation)
+        };
         let starts: Vec<Option<Vector6<f64>>> = match rounds {
             Rounds::Settle(_) => coupling
                 .feet
                 .iter()
-                .map(|(k, law)| {
+                .map(|(k, _)| {
                     let g = coupling.groups[*k];
-                    let (_, before) = coupling.settled_before.iter().find(|(h, _)| *h == g)?;
-                    let w = before.about(law.point);
-                    Some(six(&w.force, &w.torque))
+                    let (_, in_link) = coupling.settled_before.iter().find(|(h, _)| *h == g)?;
+                    let r = link_rotation(g)?;
+                    let (force, torque) = halves(in_link);
+                    Some(six(&(r * force), &(r * torque)))
                 })
                 .collect(),
             Rounds::Hull(_) => Vec::new(),
@@ -303,22 +310,16 @@ impl GranularForces {
                 solve_from(&mobility, &feet, &starts, step.dt, rounds, &mut law_at)
             });
         self.stats.merge(&counted);
-        if let (Rounds::Settle(_), Some(solved)) = (rounds, &solved) {
+        if let Some(solved) = &solved {
             coupling.settled = coupling
                 .feet
                 .iter()
-                .zip(&solved.laws)
-                .map(|((k, law), settled)| {
-                    let (force, torque) = halves(settled);
-                    let point = law.point;
-                    (
-                        coupling.groups[*k],
-                        Wrench {
-                            force,
-                            torque,
-                            point,
-                        },
-                    )
+                .zip(&solved.settled)
+                .filter_map(|((k, _), settled)| {
+                    let g = coupling.groups[*k];
+                    let r = link_rotation(g)?.inverse();
+                    let (force, torque) = halves(settled.as_ref()?);
+                    Some((g, six(&(r * force), &(r * torque))))
                 })
                 .collect();
         }

@@ -67,8 +67,9 @@ pub(crate) struct JointMemory {
     /// The servos' explicit generalised impulse over the last step
     /// ([`Servos`](crate::couple::Servos)).
     pub(crate) push: DVector<f64>,
-    /// Per link in the sand under a law that settles (RFT): its group and
-    /// the law its rounds settled on (world frame, torque about the centre
-    /// of mass then), where the next step's rounds start.
-    pub(crate) settled: Vec<(usize, Wrench)>,
+    /// Per link in the sand under a law that settles (RFT) whose law a
+    /// round moved: its group and the law its rounds settled on (N, N m
+    /// about its centre of mass, in the link's frame), where the next
+    /// step's rounds start.
+    pub(crate) settled: Vec<(usize, nalgebra::Vector6<f64>)>,
 }

@@ -213,6 +213,10 @@ impl GranularForces {
             .map(|g| g.body)
             .collect();
         self.groups.clear();
+        // The settled laws are kept by group, which are renumbered here.
+        for m in &mut self.joint_memory {
+            m.settled.clear();
+        }
         for (i, t) in self.tracked.iter().enumerate() {
             match self.groups.iter_mut().find(|g| g.body == t.body) {
                 Some(g) => g.members.push(i),
@@ -361,10 +365,15 @@ impl GranularForces {
     /// whose state is bit-identical to the last step's (see the crate doc). The plugin notices changes of pose, velocity, mass
     /// properties, collider offsets, time step and gravity by itself; call
     /// this after changing anything else it depends on, or to benchmark a
-    /// full evaluation.
+    /// full evaluation. Under RFT the next step's settling rounds start
+    /// afresh too (from each foot's law at its free twist).
     pub fn invalidate(&mut self) {
         for g in &mut self.groups {
             g.key.invalidate();
+        }
+        // Nor do RFT's settling rounds start from a law found before.
+        for m in &mut self.joint_memory {
+            m.settled.clear();
         }
     }
 

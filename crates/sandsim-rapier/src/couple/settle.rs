@@ -21,13 +21,16 @@
 //! a fixed half-way move (the error halving a round), one that jumps is
 //! bisected towards the point between its branches where the foot's end
 //! twist meets the jump. The rounds start from the law each foot settled on
-//! in the last step (its law at the free twist when it was not in the sand).
+//! in the last step, kept in the foot's frame (its law at the free twist if
+//! it was not in the sand then). A foot held all step keeps the law it
+//! started from: held, it does not move, so that is still the law its rounds
+//! found at its pose when it last moved.
 //! Measured on the hexapod world on RFT at 1 ms (docs/rft.md), with 6, 12
 //! and 30 rounds at most: moved half-way each round from the free twist's
 //! law, it walked 1.7542, 1.7554 and 1.7564 m and its base sank 0.0193,
 //! 0.0175 and 0.0180 m; halving at reversals from the free twist's law,
 //! 1.7601, 1.7505 and 1.7486 m; halving from the last step's law (the
-//! rule), 1.7488, 1.7480 and 1.7476 m, sinking 0.0195, 0.0196, 0.0196 m.
+//! rule), 1.7493, 1.7485 and 1.7479 m, sinking 0.0195, 0.0196, 0.0196 m.
 
 use nalgebra::Vector6;
 

@@ -188,10 +188,11 @@ fn a_law_that_switches_settles_between_its_branches() {
     // Taken once, the side force reverses the sideways motion (-0.7 m/s).
     assert!(once.abs() > 0.5, "{once}");
     // The moves halve at each reversal, a bisection of the side impulse
-    // between the branches (2 N s apart): six rounds leave 0.037 m/s
-    // (moved half-way every round, 0.044 m/s, and still 0.033 after 30
-    // rounds: it never settles), 30 rounds 3e-7 m/s. The bounds: what
-    // each reaches, with a factor of 1.4 and 30 to spare.
-    assert!(six.abs() < 0.05, "{six}");
+    // between the branches (2 N s apart): six rounds leave 0.037 m/s,
+    // 30 rounds 3e-7 m/s. Moved half-way every round, 0.044 m/s and, never
+    // settling, 0.033 m/s after 30 rounds: the bounds lie between the two
+    // rules (0.04 at six rounds; 1e-5 at 30, 30 times what bisection
+    // leaves).
+    assert!(six.abs() < 0.04, "{six}");
     assert!(thirty.abs() < 1e-5, "{thirty}");
 }

@@ -79,15 +79,20 @@ pub(crate) fn solve(
 pub(crate) struct Solved {
     /// Per link of the mobility, N s and N m s about its centre of mass.
     pub impulses: Vec<Vector6<f64>>,
-    /// Per foot, the law its sweeps used last (N, N m about its centre of
-    /// mass): under [`Rounds::Settle`] the law its rounds settled on.
-    pub laws: Vec<Vector6<f64>>,
+    /// Per foot, under [`Rounds::Settle`], the law its rounds settled on
+    /// after their last move (N, N m about its centre of mass); a foot no
+    /// round moved (held or stopped in every round) keeps the law it
+    /// started from. `None` under [`Rounds::Hull`].
+    pub settled: Vec<Option<Vector6<f64>>>,
 }
 
-/// [`solve`], with the laws each foot's settling rounds start from:
-/// `starts[f]` for foot `f` if given (the law it settled on in the last
-/// step), else its law at the free twist. Only [`Rounds::Settle`] uses
-/// `starts` (an empty slice: none).
+/// The impulses the sand gives the `feet` over a step of `dt`, as
+/// [`solve`] describes, with the laws each foot's settling rounds start
+/// from: `starts[f]` for foot `f` if given (the law it settled on in the
+/// last step), else its law at the free twist (`Foot::law`). The start is
+/// also the law of the first sweep, whose holds it decides. Only
+/// [`Rounds::Settle`] uses `starts` (an empty slice: none). Returns `None`
+/// if the solve is not finite.
 pub(crate) fn solve_from(
     mobility: &Mobility,
     feet: &[Foot],
@@ -98,8 +103,8 @@ pub(crate) fn solve_from(
 ) -> Option<Solved> {
     let mut impulses = vec![Vector6::zeros(); mobility.len()];
     if feet.is_empty() || dt <= 0.0 {
-        let laws = feet.iter().map(|f| f.law).collect();
-        return Some(Solved { impulses, laws });
+        let settled = vec![None; feet.len()];
+        return Some(Solved { impulses, settled });
     }
     let masses: Vec<Matrix6<f64>> = feet
         .iter()
@@ -189,7 +194,10 @@ pub(crate) fn solve_from(
     impulses
         .iter()
         .all(|p| p.iter().all(|x| x.is_finite()))
-        .then_some(Solved { impulses, laws })
+        .then_some(Solved {
+            impulses,
+            settled: laws.iter().map(|law| settling.then_some(*law)).collect(),
+        })
 }
 
 /// One round's new laws: every foot not held, at the twist it ends the step
