@@ -54,8 +54,8 @@ fn on_rft_every_figure_of_the_hexapods_walk_at_two_and_one_ms_is_that_at_an_eigh
     // The study's tolerances at 1 ms (2 %, 0.5 mm for lengths, 1 % of the
     // weight for forces), 5 % or the same absolute bounds at 2 ms. Measured
     // against 1/16 ms (docs/convergence/hexapod_rft): at 1 ms 45 of 45
-    // within, the distance -0.3 %, the sinkage +0.9 %; at 2 ms every figure
-    // within, the distance -0.7 %, the sinkage +2.7 %. With the hull's
+    // within, the distance -0.4 %, the sinkage +1.8 %; at 2 ms every figure
+    // within, the distance -0.6 %, the sinkage +2.1 %. With the hull's
     // rounds instead of the settling ones (`couple/settle.rs`) 33 of 45
     // within at 1 ms, the distance -3.8 %; with settling rounds that moved
     // half-way every round from the free twist's law, the sinkage was

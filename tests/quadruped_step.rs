@@ -37,13 +37,13 @@ fn the_quadrupeds_trot_at_two_and_one_ms_is_its_trot_at_an_eighth() {
 
 #[test]
 fn on_rft_the_quadrupeds_trot_at_two_and_one_ms_is_its_trot_at_a_sixteenth() {
-    // The same tolerances, against 1/16 ms as the issue asks: at 2 ms the
-    // right front foot's first stride impulse is -4.9 % off its 1/16 ms
-    // value (0.99 of its bound: the narrowest margin of the three worlds),
-    // -5.2 % off the 1/8 ms one (docs/convergence/quadruped_rft).
-    // Measured: at 1 ms every figure within, the distance +1.4 % and the
-    // sinkage -1.2 %; at 2 ms every figure within 5 % or its absolute
-    // bound, the distance +2.6 % and the sinkage -3.0 %. Before the
+    // The same tolerances, against 1/16 ms as the issue asks
+    // (docs/convergence/quadruped_rft). Measured: at 1 ms every figure
+    // within, the distance +1.4 % and the sinkage -1.3 %; at 2 ms every
+    // figure within 5 % or its absolute bound, the distance +2.7 % and the
+    // sinkage -3.1 % (0.63 of its bound, the largest). With six settling
+    // rounds at most instead of four, the right front foot's first stride
+    // impulse was -4.9 % off at 2 ms (0.99 of its bound). Before the
     // settling rounds halved their moves at reversals and started from the
     // last step's law (`couple/settle.rs`), four strides' impulses missed
     // 5 % at 2 ms (up to 10.4 %); with the hull's rounds instead of the

@@ -253,7 +253,7 @@ impl GranularForces {
         let rounds = if self.split.is_some() || self.leading_rounds == 0 {
             Rounds::Hull(0)
         } else if self.medium.law() == Law::Rft {
-            Rounds::Settle(crate::LEADING_ROUNDS_MAX)
+            Rounds::Settle(crate::couple::SETTLE_ROUNDS)
         } else {
             Rounds::Hull(self.leading_rounds)
         };

@@ -30,7 +30,8 @@
 //! law, it walked 1.7542, 1.7554 and 1.7564 m and its base sank 0.0193,
 //! 0.0175 and 0.0180 m; halving at reversals from the free twist's law,
 //! 1.7601, 1.7505 and 1.7486 m; halving from the last step's law (the
-//! rule), 1.7493, 1.7485 and 1.7479 m, sinking 0.0195, 0.0196, 0.0196 m.
+//! rule), 1.7493, 1.7485 and 1.7479 m, sinking 0.0195, 0.0196, 0.0196 m
+//! (with [`SETTLE_ROUNDS`], four: 1.7488 m and 0.0197 m).
 
 use nalgebra::Vector6;
 
@@ -54,6 +55,14 @@ impl Rounds {
         }
     }
 }
+
+/// Settling rounds at most. The robot worlds on RFT (`sandsim converge
+/// WORLD --law rft`, every figure within tolerance at 1 ms and within 5 %
+/// or its absolute bound at 2 ms): with 3 rounds the quadruped misses 5 %
+/// on one stride's impulse at 2 ms (-5.9 %); with 4 all three worlds meet
+/// both rungs, as with 6, in 0.81 (hexapod) and 0.82 (quadruped) of the
+/// wall time of 6 (paired runs; docs/rft.md).
+pub(crate) const SETTLE_ROUNDS: usize = 4;
 
 /// A round's laws are settled once, for every foot, the law at its end
 /// twist differs from the law it has by at most this fraction of that
