@@ -405,8 +405,7 @@ fn whole_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64
     let [ux, uy, uz] = f.u;
     match group_leads::<FUSED>(s, f) {
         Some(false) => {
-            total[7] += s.count; // wholly trailing: submerged, no force
-            total[8] += s.count;
+            count_trailing(s, total);
             return true;
         }
         None => return false,
@@ -481,10 +480,17 @@ fn rft_whole_group<const FUSED: bool>(
 fn trailing_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [f64; 10]) -> bool {
     let trails = group_leads::<FUSED>(s, f) == Some(false);
     if trails {
-        total[7] += s.count;
-        total[8] += s.count;
+        count_trailing(s, total);
     }
     trails
+}
+
+/// A group wholly submerged and wholly trailing: its facets count as
+/// submerged and summed as a group; they add no force.
+#[inline(always)]
+fn count_trailing(s: &GroupSums, total: &mut [f64; 10]) {
+    total[7] += s.count;
+    total[8] += s.count;
 }
 
 /// A facet the lane test could not settle (its bounding sphere straddles the

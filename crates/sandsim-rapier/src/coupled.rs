@@ -3,7 +3,7 @@
 //! predicted with the multibody's mobility, and the impulses solved and
 //! applied once every link's law is known.
 
-use nalgebra::{DVector, Point3, Vector3, Vector6};
+use nalgebra::{DVector, Point3, UnitQuaternion, Vector3, Vector6};
 use rapier3d::prelude::{ColliderSet, MultibodyIndex, MultibodyJointSet, RigidBodySet};
 use sandsim_law::{Law, Wrench};
 
@@ -295,9 +295,7 @@ impl GranularForces {
                 .map(|(k, _)| {
                     let g = coupling.groups[*k];
                     let (_, in_link) = coupling.settled_before.iter().find(|(h, _)| *h == g)?;
-                    let r = link_rotation(g)?;
-                    let (force, torque) = halves(in_link);
-                    Some(six(&(r * force), &(r * torque)))
+                    Some(rotated(&link_rotation(g)?, in_link))
                 })
                 .collect(),
             Rounds::Hull(_) => Vec::new(),
@@ -310,16 +308,14 @@ impl GranularForces {
                 solve_from(&mobility, &feet, &starts, step.dt, rounds, &mut law_at)
             });
         self.stats.merge(&counted);
-        if let Some(solved) = &solved {
+        if let (Rounds::Settle(_), Some(solved)) = (rounds, &solved) {
             coupling.settled = coupling
                 .feet
                 .iter()
-                .zip(&solved.settled)
-                .filter_map(|((k, _), settled)| {
+                .zip(&solved.laws)
+                .filter_map(|((k, _), law)| {
                     let g = coupling.groups[*k];
-                    let r = link_rotation(g)?.inverse();
-                    let (force, torque) = halves(settled.as_ref()?);
-                    Some((g, six(&(r * force), &(r * torque))))
+                    Some((g, rotated(&link_rotation(g)?.inverse(), law)))
                 })
                 .collect();
         }
@@ -387,4 +383,10 @@ impl GranularForces {
         }
         memory(coupling)
     }
+}
+
+/// A wrench (force, torque) turned by `r`.
+fn rotated(r: &UnitQuaternion<f64>, wrench: &Vector6<f64>) -> Vector6<f64> {
+    let (force, torque) = halves(wrench);
+    six(&(r * force), &(r * torque))
 }

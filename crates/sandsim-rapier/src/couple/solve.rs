@@ -79,11 +79,12 @@ pub(crate) fn solve(
 pub(crate) struct Solved {
     /// Per link of the mobility, N s and N m s about its centre of mass.
     pub impulses: Vec<Vector6<f64>>,
-    /// Per foot, under [`Rounds::Settle`], the law its rounds settled on
-    /// after their last move (N, N m about its centre of mass); a foot no
-    /// round moved (held or stopped in every round) keeps the law it
-    /// started from. `None` under [`Rounds::Hull`].
-    pub settled: Vec<Option<Vector6<f64>>>,
+    /// Per foot, the law its sweeps and rounds ended with (N, N m about its
+    /// centre of mass): under [`Rounds::Settle`] the law its rounds settled
+    /// on after their last move (a foot no round moved, held or stopped in
+    /// every round, keeps the law it started from); under [`Rounds::Hull`]
+    /// its first law.
+    pub laws: Vec<Vector6<f64>>,
 }
 
 /// The impulses the sand gives the `feet` over a step of `dt`, as
@@ -103,8 +104,8 @@ pub(crate) fn solve_from(
 ) -> Option<Solved> {
     let mut impulses = vec![Vector6::zeros(); mobility.len()];
     if feet.is_empty() || dt <= 0.0 {
-        let settled = vec![None; feet.len()];
-        return Some(Solved { impulses, settled });
+        let laws = feet.iter().map(|f| f.law).collect();
+        return Some(Solved { impulses, laws });
     }
     let masses: Vec<Matrix6<f64>> = feet
         .iter()
@@ -194,10 +195,7 @@ pub(crate) fn solve_from(
     impulses
         .iter()
         .all(|p| p.iter().all(|x| x.is_finite()))
-        .then_some(Solved {
-            impulses,
-            settled: laws.iter().map(|law| settling.then_some(*law)).collect(),
-        })
+        .then_some(Solved { impulses, laws })
 }
 
 /// One round's new laws: every foot not held, at the twist it ends the step
