@@ -149,8 +149,9 @@ pub(crate) fn whole_facet_moments(
 /// the leading part (the leading line cuts it). One corner on the positive side
 /// gives a small triangle; two give the whole triangle minus the other tip.
 /// `SURFACE` says that the key is the depth (`key == z`), which is then zero
-/// where the edges cross.
-#[inline]
+/// where the edges cross. The lane loop's `recheck` does the same a pack at
+/// a time; this one-at-a-time form is its tests' reference.
+#[cfg(test)]
 pub(crate) fn clip_moments<const SURFACE: bool>(
     p: &[Vector3<f64>; 3],
     z: &[f64; 3],

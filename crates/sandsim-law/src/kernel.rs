@@ -11,10 +11,10 @@
 //!    for AVX-512 and AVX2+FMA as well as the baseline and chosen at run time;
 //!    in a pack with a thin facet left unsettled, `settle` tries bounds from
 //!    each facet's second moment of area (a long strip's sphere is loose);
-//! 3. `recheck`, for the few facets whose bounds straddle the
-//!    surface or the leading line: exact tests at the corners, the surface
-//!    clip in closed form, and the general clipper (the `slow` callback) only
-//!    for a facet cut by the leading line.
+//! 3. the recheck ([`crate::recheck`]), for the few facets whose bounds
+//!    straddle the surface or the leading line, eight at a time: exact tests
+//!    at the corners, the clip by one line in closed form, and the general
+//!    clipper (the `slow` callback) only for a facet cut by both.
 //!
 //! For a facet wholly submerged and leading, with weight `w = A z_c`:
 //! `F -= K w n` and `T -= K (w (c x n) - (J u) x n)`. The loop forms `c x n`
@@ -30,10 +30,10 @@ use std::ops::Range;
 
 use nalgebra::Vector3;
 
-use crate::clip::clip_moments;
 use crate::facets::{FacetMesh, GroupSums, Pack, GROUP, PACK};
 use crate::fma::madd;
 use crate::frame::LaneFrame;
+use crate::recheck::Pending;
 use crate::rft::RftMode;
 use crate::rft_lanes::{region_sums, rft_pack, Regions};
 use crate::rft_sums::RftGroupSums;
@@ -272,22 +272,34 @@ fn lanes<const FUSED: bool, const RFT: bool>(
                 }
             }
         }
-        for (k, (&bits, p)) in slow_bits.iter().zip(group).enumerate() {
+        // The exact test, a pack of facets at a time, in facet order.
+        let mut pending = Pending::default();
+        for (k, &bits) in slow_bits.iter().enumerate() {
             let mut bits = bits;
             while bits != 0 {
                 let j = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                let i = (g * PACKS_PER_GROUP + k) * PACK + j;
-                recheck::<RFT>(facets, f, (i, p, j), (&mut total, &mut regions), slow);
-                if RFT && regions.is_full() {
-                    region_sums::<FUSED>(
-                        &mut regions,
+                pending.push((g * PACKS_PER_GROUP + k) * PACK + j, k, j);
+                if pending.is_full() {
+                    pending.settle::<FUSED, RFT>(
+                        facets,
                         f,
+                        group,
+                        (&mut total, &mut regions),
                         [&mut fx, &mut fy, &mut fz, &mut tx, &mut ty, &mut tz],
+                        slow,
                     );
                 }
             }
         }
+        pending.settle::<FUSED, RFT>(
+            facets,
+            f,
+            group,
+            (&mut total, &mut regions),
+            [&mut fx, &mut fy, &mut fz, &mut tx, &mut ty, &mut tz],
+            slow,
+        );
     }
     if RFT {
         region_sums::<FUSED>(
@@ -491,108 +503,6 @@ fn trailing_group<const FUSED: bool>(s: &GroupSums, f: &LaneFrame, total: &mut [
 fn count_trailing(s: &GroupSums, total: &mut [f64; 10]) {
     total[7] += s.count;
     total[8] += s.count;
-}
-
-/// A facet the lane test could not settle (its bounding sphere straddles the
-/// surface or the leading line): tested exactly at its corners (depth and
-/// normal speed are linear over it, so their extremes are at corners); what
-/// that settles is summed here as the lanes would (wholly submerged and
-/// leading), or clipped in closed form (at the surface when wholly leading,
-/// at the leading line when wholly submerged); only a facet cut by both goes
-/// to the slow path. Facet `i` is lane `j` of pack `p` (just streamed, so in
-/// cache).
-// Not inlined into the lane loop: compiled for the baseline, where the
-// compiler does not turn the pack reads into (slow) vector gathers.
-#[inline(never)]
-fn recheck<const RFT: bool>(
-    facets: &FacetMesh,
-    f: &LaneFrame,
-    (i, p, j): (usize, &Pack, usize),
-    (total, regions): (&mut [f64; 10], &mut Regions),
-    slow: &mut dyn FnMut(usize, &Pack, usize),
-) {
-    let [ux, uy, uz] = f.u;
-    let [vx, vy, vz] = f.v;
-    let [wx, wy, wz] = f.w;
-    let (nx, ny, nz) = (p.n[0][j], p.n[1][j], p.n[2][j]);
-    let [a, b, c] = &facets.corners[i];
-    let corners = [a.coords, b.coords, c.coords];
-    let depth = |q: &Vector3<f64>| f.h0 - (ux * q.x + uy * q.y + uz * q.z);
-    let z = [depth(&corners[0]), depth(&corners[1]), depth(&corners[2])];
-    if z[0] <= 0.0 && z[1] <= 0.0 && z[2] <= 0.0 {
-        return; // wholly above the surface
-    }
-    // Normal speed n . (v + w x q) at a corner, less the neutral band.
-    let ahead = |q: &Vector3<f64>| {
-        nx * (vx + wy * q.z - wz * q.y)
-            + ny * (vy + wz * q.x - wx * q.z)
-            + nz * (vz + wx * q.y - wy * q.x)
-            - f.thr
-    };
-    let s = [ahead(&corners[0]), ahead(&corners[1]), ahead(&corners[2])];
-    let leading = s[0] > 0.0 && s[1] > 0.0 && s[2] > 0.0;
-    let trailing = s[0] <= 0.0 && s[1] <= 0.0 && s[2] <= 0.0;
-    let submerged = z[0] >= 0.0 && z[1] >= 0.0 && z[2] >= 0.0;
-    if !(leading || trailing || submerged) {
-        slow(i, p, j); // cut by the surface and the leading line
-        return;
-    }
-    // Some part submerged: counted here unless the lanes' radius test did.
-    let zc = f.h0 - (ux * p.c[0][j] + uy * p.c[1][j] + uz * p.c[2][j]);
-    if zc - p.radius[j] < 0.0 {
-        total[7] += 1.0;
-    }
-    if trailing {
-        return;
-    }
-    if !(leading && submerged) {
-        // Cut by the surface alone (wholly leading) or by the leading line
-        // alone (wholly submerged): in closed form.
-        let (z_int, zr) = if leading {
-            clip_moments::<true>(&corners, &z, &z, p.area[j])
-        } else {
-            clip_moments::<false>(&corners, &z, &s, p.area[j])
-        };
-        if RFT {
-            regions.push([nx, ny, nz], z_int, zr.into());
-            total[9] += 1.0;
-            return;
-        }
-        // integral z (r x n) dA = (integral z r dA) x n
-        total[0] += z_int * nx;
-        total[1] += z_int * ny;
-        total[2] += z_int * nz;
-        total[3] += zr.y * nz - zr.z * ny;
-        total[4] += zr.z * nx - zr.x * nz;
-        total[5] += zr.x * ny - zr.y * nx;
-        total[9] += 1.0;
-        return;
-    }
-    {
-        // Wholly submerged and leading: the lanes' sum, integral z r dA = A z_c c - J u.
-        let wgt = p.area[j] * zc;
-        let c = Vector3::new(p.c[0][j], p.c[1][j], p.c[2][j]);
-        let n = Vector3::new(nx, ny, nz);
-        let [jxx, jyy, jzz, jxy, jxz, jyz] = std::array::from_fn(|k| p.j[k][j]);
-        let ju = Vector3::new(
-            jxx * ux + jxy * uy + jxz * uz,
-            jxy * ux + jyy * uy + jyz * uz,
-            jxz * ux + jyz * uy + jzz * uz,
-        );
-        if RFT {
-            regions.push([nx, ny, nz], wgt, (c * wgt - ju).into());
-            total[6] += 1.0;
-            return;
-        }
-        let moment = (c * wgt - ju).cross(&n);
-        total[0] += wgt * nx;
-        total[1] += wgt * ny;
-        total[2] += wgt * nz;
-        total[3] += moment.x;
-        total[4] += moment.y;
-        total[5] += moment.z;
-        total[6] += 1.0;
-    }
 }
 
 #[cfg(test)]

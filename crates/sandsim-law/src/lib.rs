@@ -45,6 +45,7 @@ mod medium;
 pub mod mesh;
 mod normal;
 mod options;
+mod recheck;
 pub mod rft;
 mod rft_lanes;
 mod rft_sums;
