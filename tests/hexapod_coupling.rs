@@ -9,7 +9,7 @@ use sandsim_scene::simulate;
 /// vertical force over 0.55-0.75 s, mid-stance (N), at `dt`.
 fn walk(coupling: Coupling, dt: f64) -> (f64, f64) {
     let mut scene = robot_scene("hexapod", dt, 5.0);
-    scene.robots[0].coupling = coupling;
+    scene.robots[0].coupling = Some(coupling);
     let run = simulate(&scene, &mut []).unwrap();
     let robot = &run.robots[0];
     let stance: Vec<f64> = robot

@@ -11,7 +11,7 @@ use sandsim_urdf::urdf_rs;
 /// The scene with impulse joints (so with the coupling of each foot alone).
 fn impulse(mut scene: Scene) -> Scene {
     scene.robots[0].joints = JointModel::Impulse;
-    scene.robots[0].coupling = Coupling::Links;
+    scene.robots[0].coupling = Some(Coupling::Links);
     scene
 }
 

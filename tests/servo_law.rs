@@ -31,7 +31,7 @@ fn step_response(
     scene.simulation.gravity = Vec3([0.0, 0.0, -1e-9]);
     scene.robots[0].controller = ControllerSpec::default();
     scene.robots[0].joints = joints;
-    scene.robots[0].coupling = Coupling::Links;
+    scene.robots[0].coupling = Some(Coupling::Links);
     let mut sim = Sim::build(&scene).unwrap_or_else(|e| panic!("{e}"));
     let hip = sim.robots()[0].joint_index("hip_lf").unwrap();
     let target = Command::Position {

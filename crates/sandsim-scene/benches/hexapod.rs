@@ -43,7 +43,7 @@ fn world(in_air: bool, seconds: f64, substeps: Option<u32>, impulse: bool) -> Sc
     scene.robots[0].controller.start = 0.0;
     if impulse {
         scene.robots[0].joints = JointModel::Impulse;
-        scene.robots[0].coupling = Coupling::Links;
+        scene.robots[0].coupling = Some(Coupling::Links);
     }
     if in_air {
         scene.robots[0].position = Vec3([0.0, 0.0, 5.0]);

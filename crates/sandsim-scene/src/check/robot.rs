@@ -69,7 +69,7 @@ pub(crate) fn check(r: &Robot, index: usize, fail: &Fail) -> Result<CheckedRobot
     for (i, x) in r.orientation_rpy_deg.0.iter().enumerate() {
         fail.finite(&format!("{}[{i}]", at("orientation_rpy_deg")), *x)?;
     }
-    if r.coupling == Coupling::Multibody && r.joints != JointModel::Multibody {
+    if r.coupling == Some(Coupling::Multibody) && r.joints != JointModel::Multibody {
         return Err(fail.at(
             at("coupling"),
             "\"multibody\" needs joints = \"multibody\": the feet are held together through the multibody's mass matrix (use coupling = \"links\" with impulse joints)",

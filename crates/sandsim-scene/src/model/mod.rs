@@ -220,8 +220,9 @@ mod tests {
     // steps for 1 s under 9.81 m/s^2 down with rapier's 4 substeps, the paper's
     // glass beads with the quasi-static term alone, bodies at rest at the origin
     // that move, robots standing with the default servo gains.
-    use crate::model::{DEFAULT_GAINS, Motion, Ros2Mode};
+    use crate::model::{Coupling, DEFAULT_GAINS, Motion, Ros2Mode};
     use sandsim_law::{Effect, Law, MediumParams};
+    use sandsim_urdf::JointModel;
     use sandsim_urdf::gait::Gait;
 
     #[test]
@@ -258,6 +259,9 @@ mod tests {
             (0.0, &Gait::Hold {})
         );
         assert!(!r.fixed && r.name.is_none() && r.link_resolution.is_empty());
+        // A multibody's feet are held together unless the scene says otherwise.
+        assert_eq!((r.joints, r.coupling), (JointModel::Multibody, None));
+        assert_eq!(r.coupling(), Coupling::Multibody);
         let ros2 = scene.ros2.as_ref().unwrap();
         assert_eq!((ros2.domain_id, ros2.publish_rate), (0, 100.0));
         assert_eq!((ros2.mode, ros2.pace()), (Ros2Mode::FreeRun, Some(1.0)));
@@ -276,6 +280,18 @@ mod tests {
             35.0 * 0.40 * 1480.0 * 9.81,
             "K = alpha mu rho g"
         );
+    }
+
+    #[test]
+    fn impulse_joints_judge_their_feet_each_by_itself_by_default() {
+        let scene = crate::parse(
+            "[[robots]]\nurdf = \"leg.urdf\"\nfeet = [\"foot\"]\njoints = \"impulse\"\n",
+            "inline.toml",
+        )
+        .unwrap();
+        let r = &scene.robots[0];
+        assert_eq!(r.coupling, None);
+        assert_eq!(r.coupling(), Coupling::Links);
     }
 
     #[test]

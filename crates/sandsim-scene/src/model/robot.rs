@@ -31,7 +31,7 @@ pub const DEFAULT_GAINS: Gains = Gains {
 /// link_resolution = [{ links = "leg_l.*", edge = 0.003 }]
 /// gains = { stiffness = 20.0, damping = 0.5 }   # N m/rad, N m s/rad (N/m, N s/m)
 /// armature = 0.005                          # kg m^2 (kg): the motors' rotors, every actuated joint
-/// coupling = "links"                        # links | multibody (see `Coupling`)
+/// coupling = "multibody"                    # multibody | links (see `Coupling`; default multibody, links with impulse joints)
 /// joints = "multibody"                      # multibody | impulse (see `JointModel`)
 /// [robots.controller]
 /// type = "tripod"                           # hold | tripod | trot | burrow | velocity
@@ -73,9 +73,10 @@ pub struct Robot {
     /// URDF): see [`Armature`].
     #[serde(default)]
     pub armature: Option<Armature>,
-    /// How the sand holds the feet (default [`Coupling::Links`]).
+    /// How the sand holds the feet; `None` (the key left out) is the
+    /// default of the joints: see [`Robot::coupling`].
     #[serde(default)]
-    pub coupling: Coupling,
+    pub coupling: Option<Coupling>,
     /// How rapier simulates the joints (default [`JointModel::Multibody`]);
     /// `coupling = "multibody"` needs the multibody.
     #[serde(default)]
@@ -86,7 +87,7 @@ pub struct Robot {
 }
 
 /// How the sand's hold on a robot's feet is judged (scene key `coupling`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Coupling {
     /// Each foot by itself, with its own mass and the constraint wrench of
@@ -94,7 +95,8 @@ pub enum Coupling {
     /// a large constant (the hexapod's distance 11 % off at 1 ms). Two feet
     /// that the sand holds at once with a servo pushing them apart can be
     /// carried up by it (the burrower on RFT past its stall, docs/rft.md).
-    #[default]
+    /// The default with impulse joints, whose robots have no joint-space
+    /// mass matrix to hold their feet together with.
     Links,
     /// All feet of the robot together, each with the mobility the whole
     /// robot gives it (`sandsim_rapier::GranularForces::couple_multibody`,
@@ -217,9 +219,20 @@ impl Robot {
             link_resolution: Vec::new(),
             gains: DEFAULT_GAINS,
             armature: None,
-            coupling: Coupling::Links,
+            coupling: None,
             joints: JointModel::Multibody,
             controller: ControllerSpec::default(),
         }
+    }
+
+    /// How the sand holds the feet: the scene's `coupling`, or by default
+    /// [`Coupling::Multibody`] for a multibody (the feet held together: a
+    /// jointed robot's answer then converges with the time step) and
+    /// [`Coupling::Links`] with impulse joints.
+    pub fn coupling(&self) -> Coupling {
+        self.coupling.unwrap_or(match self.joints {
+            JointModel::Multibody => Coupling::Multibody,
+            JointModel::Impulse => Coupling::Links,
+        })
     }
 }
