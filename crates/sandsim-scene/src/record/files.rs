@@ -45,10 +45,18 @@ fn unique_stems<'a>(names: impl Iterator<Item = &'a str>) -> Vec<String> {
     stems
 }
 
-/// Cells in scientific notation, one row.
-fn row(values: &[f64]) -> String {
-    let cells: Vec<String> = values.iter().map(|x| format!("{x:e}")).collect();
-    cells.join(",") + "\n"
+/// Appends one row of cells in scientific notation to `text` (in place,
+/// without a string per cell).
+fn push_row(text: &mut String, values: &[f64]) {
+    use std::fmt::Write;
+    for (k, x) in values.iter().enumerate() {
+        if k > 0 {
+            text.push(',');
+        }
+        // Writing to a String cannot fail.
+        let _ = write!(text, "{x:e}");
+    }
+    text.push('\n');
 }
 
 /// The body CSV's columns.
@@ -79,7 +87,7 @@ impl Recording {
             values.extend(s.force.iter());
             values.extend(s.torque.iter());
             values.push(s.force_depth);
-            text += &row(&values);
+            push_row(&mut text, &values);
         }
         text
     }
@@ -109,7 +117,7 @@ impl Recording {
             for f in &s.feet {
                 values.extend([f.force.x, f.force.y, f.force.z, f.depth]);
             }
-            text += &row(&values);
+            push_row(&mut text, &values);
         }
         text
     }
