@@ -8,10 +8,12 @@ use sandsim_scene::model::{Coupling, JointModel};
 use sandsim_scene::{Scene, Sim};
 use sandsim_urdf::urdf_rs;
 
-/// The scene with impulse joints (so with the coupling of each foot alone).
+/// The scene with impulse joints, its coupling key left out: their default
+/// is each foot alone (the world's `multibody` would be refused).
 fn impulse(mut scene: Scene) -> Scene {
     scene.robots[0].joints = JointModel::Impulse;
-    scene.robots[0].coupling = Some(Coupling::Links);
+    scene.robots[0].coupling = None;
+    assert_eq!(scene.robots[0].effective_coupling(), Coupling::Links);
     scene
 }
 

@@ -3,16 +3,15 @@
 //! corners (depth and normal speed are linear over a facet, so their extremes
 //! are at corners). What that settles is summed as the lanes would (wholly
 //! submerged and leading), or clipped in closed form (at the surface when
-//! wholly leading, at the leading line when wholly submerged,
-//! [`clip_moments`](crate::clip::clip_moments)'s formulas); only a facet cut
-//! by both goes to the slow path.
+//! wholly leading, at the leading line when wholly submerged, the formulas
+//! of `clip::clip_moments`); only a facet cut by both goes to the slow path.
 //!
 //! [`examine`] works out eight facets at once, branch-free, in the loop's
 //! vector width; [`Pending::settle`] then adds what it found facet by facet in
 //! the order the facets were met, with the same operations as the one-at-a-
 //! time test it replaced (no fused multiply-adds here), so the sums are the
-//! same to the bit. One at a time, its branches and the clip's were about a
-//! third of the hexapod's time walking.
+//! same to the bit (for the finite states the evaluation lets in). One at a
+//! time, the test and its clip were about 30 % of the hexapod's time walking.
 
 // Lanes and axes of small fixed arrays read best with indices.
 #![allow(clippy::needless_range_loop)]

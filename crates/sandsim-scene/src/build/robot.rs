@@ -206,7 +206,7 @@ pub(crate) fn insert(
     let handles = description
         .insert(world, sand, &checked.world_from_root, r.fixed, r.joints)
         .map_err(|e| place.at("urdf", e.to_string()))?;
-    if r.coupling() == crate::model::Coupling::Multibody {
+    if r.effective_coupling() == crate::model::Coupling::Multibody {
         for foot in &handles.feet {
             sand.couple_multibody(foot.body);
         }

@@ -72,7 +72,7 @@ pub(crate) fn check(r: &Robot, index: usize, fail: &Fail) -> Result<CheckedRobot
     if r.coupling == Some(Coupling::Multibody) && r.joints != JointModel::Multibody {
         return Err(fail.at(
             at("coupling"),
-            "\"multibody\" needs joints = \"multibody\": the feet are held together through the multibody's mass matrix (use coupling = \"links\" with impulse joints)",
+            "\"multibody\" needs joints = \"multibody\": the feet are held together through the multibody's mass matrix (with impulse joints use coupling = \"links\" or leave the key out)",
         ));
     }
     match &r.armature {

@@ -261,7 +261,7 @@ mod tests {
         assert!(!r.fixed && r.name.is_none() && r.link_resolution.is_empty());
         // A multibody's feet are held together unless the scene says otherwise.
         assert_eq!((r.joints, r.coupling), (JointModel::Multibody, None));
-        assert_eq!(r.coupling(), Coupling::Multibody);
+        assert_eq!(r.effective_coupling(), Coupling::Multibody);
         let ros2 = scene.ros2.as_ref().unwrap();
         assert_eq!((ros2.domain_id, ros2.publish_rate), (0, 100.0));
         assert_eq!((ros2.mode, ros2.pace()), (Ros2Mode::FreeRun, Some(1.0)));
@@ -291,7 +291,7 @@ mod tests {
         .unwrap();
         let r = &scene.robots[0];
         assert_eq!(r.coupling, None);
-        assert_eq!(r.coupling(), Coupling::Links);
+        assert_eq!(r.effective_coupling(), Coupling::Links);
     }
 
     #[test]

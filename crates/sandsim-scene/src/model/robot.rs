@@ -74,7 +74,7 @@ pub struct Robot {
     #[serde(default)]
     pub armature: Option<Armature>,
     /// How the sand holds the feet; `None` (the key left out) is the
-    /// default of the joints: see [`Robot::coupling`].
+    /// default of the joints: see [`Robot::effective_coupling`].
     #[serde(default)]
     pub coupling: Option<Coupling>,
     /// How rapier simulates the joints (default [`JointModel::Multibody`]);
@@ -229,7 +229,7 @@ impl Robot {
     /// [`Coupling::Multibody`] for a multibody (the feet held together: a
     /// jointed robot's answer then converges with the time step) and
     /// [`Coupling::Links`] with impulse joints.
-    pub fn coupling(&self) -> Coupling {
+    pub fn effective_coupling(&self) -> Coupling {
         self.coupling.unwrap_or(match self.joints {
             JointModel::Multibody => Coupling::Multibody,
             JointModel::Impulse => Coupling::Links,
