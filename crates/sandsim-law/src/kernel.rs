@@ -272,15 +272,18 @@ fn lanes<const FUSED: bool, const RFT: bool>(
                 }
             }
         }
-        // The exact test, a pack of facets at a time, in facet order.
+        // The exact test, a pack of facets at a time (and the group's last
+        // few), in facet order.
         let mut pending = Pending::default();
+        let mut left: u32 = slow_bits.iter().map(|b| b.count_ones()).sum();
         for (k, &bits) in slow_bits.iter().enumerate() {
             let mut bits = bits;
             while bits != 0 {
                 let j = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 pending.push((g * PACKS_PER_GROUP + k) * PACK + j, k, j);
-                if pending.is_full() {
+                left -= 1;
+                if pending.is_full() || left == 0 {
                     pending.settle::<FUSED, RFT>(
                         facets,
                         f,
@@ -292,14 +295,6 @@ fn lanes<const FUSED: bool, const RFT: bool>(
                 }
             }
         }
-        pending.settle::<FUSED, RFT>(
-            facets,
-            f,
-            group,
-            (&mut total, &mut regions),
-            [&mut fx, &mut fy, &mut fz, &mut tx, &mut ty, &mut tz],
-            slow,
-        );
     }
     if RFT {
         region_sums::<FUSED>(
@@ -507,4 +502,4 @@ fn count_trailing(s: &GroupSums, total: &mut [f64; 10]) {
 
 #[cfg(test)]
 #[path = "kernel_settle_tests.rs"]
-mod settle_tests;
+pub(crate) mod settle_tests;

@@ -55,7 +55,14 @@ fn classify<const FUSED: bool>(facets: &FacetMesh, f: &LaneFrame) -> Vec<(bool, 
     out
 }
 
-fn frame(world_from_body: Rotation3<f64>, h0: f64, v: Vector3<f64>, w: Vector3<f64>) -> LaneFrame {
+/// The lane loop's inputs for a body turned by `world_from_body`, the surface
+/// `h0` (m) above its origin, moving at `v` (m/s) and `w` (rad/s, world frame).
+pub(crate) fn frame(
+    world_from_body: Rotation3<f64>,
+    h0: f64,
+    v: Vector3<f64>,
+    w: Vector3<f64>,
+) -> LaneFrame {
     // Body-frame surface normal and velocities, as the evaluation forms them.
     let body_from_world = world_from_body.inverse();
     let (u, v, w) = (

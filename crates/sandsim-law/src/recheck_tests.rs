@@ -4,6 +4,7 @@
 use super::*;
 use crate::clip::clip_moments;
 use crate::facets::{FacetMesh, GROUP};
+use crate::kernel::settle_tests::frame;
 use crate::rft_lanes::region_sums;
 use crate::TriMesh;
 use nalgebra::{Rotation3, Vector3};
@@ -233,27 +234,6 @@ fn settle_as_before<const RFT: bool>(facets: &FacetMesh, f: &LaneFrame) {
         "lane sums"
     );
     assert_eq!(before.3, now.3, "slow calls");
-}
-
-fn frame(world_from_body: Rotation3<f64>, h0: f64, v: Vector3<f64>, w: Vector3<f64>) -> LaneFrame {
-    let body_from_world = world_from_body.inverse();
-    let (u, v, w) = (
-        body_from_world * Vector3::z(),
-        body_from_world * v,
-        body_from_world * w,
-    );
-    LaneFrame {
-        u: u.into(),
-        h0,
-        v: v.into(),
-        w: w.into(),
-        v_norm: v.norm(),
-        w_norm: w.norm(),
-        thr: 1e-9,
-        group_sums: false,
-        rft: crate::rft::RftCoefficients::GENERIC,
-        rft_mode: crate::rft::RftMode::General,
-    }
 }
 
 /// Every facet of `facets`, in batches of eight, seven and one, against the
