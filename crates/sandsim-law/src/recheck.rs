@@ -43,14 +43,13 @@ pub(crate) struct Pending {
 }
 
 /// What [`examine`] found for each lane: its kind, whether the lanes' radius
-/// test had not counted it as submerged, `integral z dA` (m^3), `integral z r
-/// dA` (m^4) and `(integral z r dA) x n` (m^4) of its submerged, leading part.
+/// test had not counted it as submerged, and `integral z dA` (m^3) and
+/// `integral z r dA` (m^4) of its submerged, leading part.
 struct Found {
     kind: [u8; PACK],
     band: [bool; PACK],
     z: [f64; PACK],
     zr: [[f64; PACK]; 3],
-    moment: [[f64; PACK]; 3],
 }
 
 impl Pending {
@@ -105,10 +104,9 @@ impl Pending {
                 continue;
             }
             let (nx, ny, nz) = (p.n[0][j], p.n[1][j], p.n[2][j]);
-            let z = found.z[k];
+            let (z, zr) = (found.z[k], [found.zr[0][k], found.zr[1][k], found.zr[2][k]]);
             let counter = if kind == WHOLE { 6 } else { 9 };
             if RFT {
-                let zr = [found.zr[0][k], found.zr[1][k], found.zr[2][k]];
                 regions.push([nx, ny, nz], z, zr);
                 total[counter] += 1.0;
                 if regions.is_full() {
@@ -123,12 +121,13 @@ impl Pending {
                 }
                 continue;
             }
+            // integral z (r x n) dA = (integral z r dA) x n
             total[0] += z * nx;
             total[1] += z * ny;
             total[2] += z * nz;
-            total[3] += found.moment[0][k];
-            total[4] += found.moment[1][k];
-            total[5] += found.moment[2][k];
+            total[3] += zr[1] * nz - zr[2] * ny;
+            total[4] += zr[2] * nx - zr[0] * nz;
+            total[5] += zr[0] * ny - zr[1] * nx;
             total[counter] += 1.0;
         }
         self.len = 0;
@@ -174,7 +173,6 @@ fn examine(facets: &FacetMesh, f: &LaneFrame, group: &[Pack], pending: &Pending)
         band: [false; PACK],
         z: [0.0; PACK],
         zr: [[0.0; PACK]; 3],
-        moment: [[0.0; PACK]; 3],
     };
     for j in 0..PACK {
         let (nx, ny, nz) = (n[0][j], n[1][j], n[2][j]);
@@ -211,23 +209,23 @@ fn examine(facets: &FacetMesh, f: &LaneFrame, group: &[Pack], pending: &Pending)
                 [x[2], x[0], x[1]]
             }
         };
-        let (kr, zr_) = (rot(key), rot(z));
+        let (key_rot, z_rot) = (rot(key), rot(z));
         let pr: [[f64; 3]; 3] = std::array::from_fn(|a| rot([pts[0][a], pts[1][a], pts[2][a]]));
-        let tb = kr[0] / (kr[0] - kr[1]);
-        let tc = kr[0] / (kr[0] - kr[2]);
+        let tb = key_rot[0] / (key_rot[0] - key_rot[1]);
+        let tc = key_rot[0] / (key_rot[0] - key_rot[2]);
         let qb: [f64; 3] = std::array::from_fn(|a| pr[a][0] + (pr[a][1] - pr[a][0]) * tb);
         let qc: [f64; 3] = std::array::from_fn(|a| pr[a][0] + (pr[a][2] - pr[a][0]) * tc);
         let pa: [f64; 3] = std::array::from_fn(|a| pr[a][0]);
         // The tip at the surface: depths (z_a, 0, 0).
-        let z_area = area[j] * tb * tc * zr_[0];
+        let z_area = area[j] * tb * tc * z_rot[0];
         let surface_tip = (
             z_area / 3.0,
             std::array::from_fn::<f64, 3, _>(|a| (pa[a] * 2.0 + qb[a] + qc[a]) * (z_area / 12.0)),
         );
         let zq = [
-            zr_[0],
-            zr_[0] + (zr_[1] - zr_[0]) * tb,
-            zr_[0] + (zr_[2] - zr_[0]) * tc,
+            z_rot[0],
+            z_rot[0] + (z_rot[1] - z_rot[0]) * tb,
+            z_rot[0] + (z_rot[2] - z_rot[0]) * tc,
         ];
         let line_tip = moments([pa, qb, qc], zq, area[j] * tb * tc);
         let tip = if leading { surface_tip } else { line_tip };
@@ -258,10 +256,6 @@ fn examine(facets: &FacetMesh, f: &LaneFrame, group: &[Pack], pending: &Pending)
         for a in 0..3 {
             found.zr[a][j] = zr[a];
         }
-        // integral z (r x n) dA = (integral z r dA) x n
-        found.moment[0][j] = zr[1] * nz - zr[2] * ny;
-        found.moment[1][j] = zr[2] * nx - zr[0] * nz;
-        found.moment[2][j] = zr[0] * ny - zr[1] * nx;
         found.kind[j] = if above {
             ABOVE
         } else if !(leading | trailing | submerged) {

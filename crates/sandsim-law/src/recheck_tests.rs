@@ -281,16 +281,8 @@ fn compare(facets: &FacetMesh, f: &LaneFrame) -> [usize; 6] {
                     "facet {i}, axis {a}"
                 );
             }
-            let p = &packs[i / PACK];
-            let n = [p.n[0][i % PACK], p.n[1][i % PACK], p.n[2][i % PACK]];
-            let moment = Vector3::from(zr).cross(&Vector3::from(n));
-            for a in 0..3 {
-                assert_eq!(
-                    found.moment[a][k].to_bits(),
-                    moment[a].to_bits(),
-                    "facet {i}"
-                );
-            }
+            // The moments `(integral z r dA) x n` are formed as the facets
+            // are added: `settle_as_before` compares them in the totals.
         }
     }
     kinds
